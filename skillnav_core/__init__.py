@@ -38,6 +38,7 @@ from skillnav_core.state import (
     Stop,
     Surroundings,
     View,
+    anchor_from_confirmations,
     direction_bearings,
 )
 from skillnav_core.tiers import (
@@ -95,6 +96,7 @@ __all__ = [
     "UnknownNameError",
     "View",
     "__version__",
+    "anchor_from_confirmations",
     "compose",
     "direction_bearings",
     "get_registry",

@@ -43,6 +43,7 @@ __all__ = [
     "Stop",
     "Surroundings",
     "View",
+    "anchor_from_confirmations",
     "direction_bearings",
     "wrap_angle",
 ]
@@ -383,6 +384,29 @@ class Surroundings:
             reach = max(float(self.free_distance[k]), self.ray_length)
             out[k] = dist - radius <= reach
         return out
+
+
+def anchor_from_confirmations(
+    confirmations: Iterable[Confirmation], step: int, max_separation: float
+) -> Anchor | None:
+    """An anchor from the last two confirmations, if they agree.
+
+    The paper averages two confirmed *pixels*; its two views come from
+    different poses, so we average the two back-projected *world* points
+    instead. An anchor forms when the two most recent confirmations are on
+    consecutive steps, the later one at ``step``, and lie within
+    ``max_separation`` metres of each other (planar distance).
+    """
+    last = list(confirmations)[-2:]
+    if len(last) < 2:
+        return None
+    a, b = last
+    if b.step != step or a.step != step - 1:
+        return None
+    if math.hypot(a.world[0] - b.world[0], a.world[1] - b.world[1]) > max_separation:
+        return None
+    mean = tuple((p + q) / 2.0 for p, q in zip(a.world, b.world, strict=True))
+    return Anchor((mean[0], mean[1], mean[2]), step)
 
 
 class History:
