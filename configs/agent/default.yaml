@@ -1,0 +1,9 @@
+# The SkillNav agent (skillnav_core.agent.AgentConfig documents every key).
+k: 6                     # panorama directions, 60 degrees apart at fixed world bearings
+alpha_max: 10.0          # score ceiling (paper)
+alpha_soft: 7.0          # soft-scaling ceiling (paper)
+memory: hints            # hints | none: the experience prompt channel
+l_max: 3                 # at most this many category hints per episode
+stop_distance: 0.8       # m; STOP when the believed anchor is this close
+anchor_max_separation: 0.5  # m; two confirmations closer than this form an anchor
+on_skill_error: raise    # raise | disable: what a crashing skill does to the run

@@ -1,0 +1,9 @@
+# How the evaluation runs (not what it measures).
+resume: false        # skip episodes already in episodes.jsonl of the run directory
+executor: serial     # serial (process and ray arrive with the scaling issue)
+workers: 1           # processes; ignored by the serial executor
+concurrency: 1       # episodes in flight per worker
+shard: 0             # run the slice episodes[shard::num_shards]
+num_shards: 1
+progress: true       # show a progress bar
+step_logs: true      # write steps/<episode id>.jsonl per episode

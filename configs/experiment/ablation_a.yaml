@@ -1,0 +1,5 @@
+# @package _global_
+# Paper Table 2 row (a): no memory, no skills.
+skills: none
+agent:
+  memory: none

@@ -1,0 +1,160 @@
+"""``skillnav eval``: the Hydra app that runs an evaluation.
+
+Everything after ``eval`` is Hydra's command line: overrides such as
+``skills=none vlm=sim benchmark=houses_val``, ``-m`` for multiruns,
+``hydra.run.dir=DIR`` for the output folder. The composed config is validated
+once, inside the task; a user error prints one message and exits with
+status 2 instead of a traceback.
+"""
+
+from __future__ import annotations
+
+import importlib.metadata as metadata
+import subprocess
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from skillnav_core.errors import SkillNavError
+from skillnav_core.resources import config_dir
+
+__all__ = ["print_summary", "provenance", "run_hydra", "run_task"]
+
+PACKAGES = (
+    "skillnav",
+    "numpy",
+    "pybullet",
+    "pydantic",
+    "hydra-core",
+    "opencv-python-headless",
+    "pluggy",
+)
+
+
+def provenance(registry: Any, run_config: dict[str, Any]) -> dict[str, Any]:
+    """The resolved config plus package versions, git commit and loaded plugins."""
+    versions = {}
+    for name in PACKAGES:
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            versions[name] = None
+    try:
+        commit = (
+            subprocess.run(
+                ["git", "rev-parse", "HEAD"],
+                cwd=Path(__file__).resolve().parent,
+                capture_output=True,
+                text=True,
+                timeout=5,
+                check=False,
+            ).stdout.strip()
+            or None
+        )
+    except (OSError, subprocess.SubprocessError):
+        commit = None
+    return {
+        "run": run_config,
+        "versions": versions,
+        "git_commit": commit,
+        "plugins": registry.plugins,
+    }
+
+
+def print_summary(summary: dict[str, Any], out_dir: Path) -> None:
+    """A results table on stdout (rich)."""
+    from rich.console import Console
+    from rich.table import Table
+
+    console = Console()
+    table = Table(title=f"SkillNav evaluation: {summary['episodes']} episodes")
+    for col in (
+        "SR %",
+        "SPL %",
+        "FP %",
+        "MS %",
+        "errors",
+        "stuck/ep",
+        "loops/ep",
+        "calls/ep",
+        "tokens/ep",
+    ):
+        table.add_column(col, justify="right")
+    table.add_row(
+        f"{summary['sr']:.1f}",
+        f"{summary['spl']:.1f}",
+        f"{summary['fp_rate']:.1f}",
+        f"{summary['ms_rate']:.1f}",
+        str(summary["errors"]),
+        f"{summary['stuck_events_per_episode']:.2f}",
+        f"{summary['loop_events_per_episode']:.2f}",
+        f"{summary['vlm_calls_per_episode']:.1f}",
+        f"{summary['tokens_per_episode']:.0f}",
+    )
+    console.print(table)
+    cats = Table(title="per category")
+    for col in ("category", "succ", "total", "SR %", "SPL %"):
+        cats.add_column(col, justify="right")
+    for name, row in summary["per_category"].items():
+        cats.add_row(
+            name, str(row["succ"]), str(row["total"]), f"{row['sr']:.1f}", f"{row['spl']:.1f}"
+        )
+    console.print(cats)
+    if summary["skill_activations"]:
+        acts = ", ".join(f"{k}: {v}" for k, v in summary["skill_activations"].items())
+        console.print(f"skill activations: {acts}")
+    console.print(f"results in {out_dir}")
+
+
+def run_task(raw: dict[str, Any], out_dir: Path) -> dict[str, Any]:
+    """Validate the composed config, run the evaluation, print and return the summary."""
+    from skillnav_core.agent import Agent
+    from skillnav_core.eval.config import validate_run_config
+    from skillnav_core.eval.runner import run_evaluation
+    from skillnav_core.eval.sources import vlm_factory, world_source
+    from skillnav_core.registry import get_registry
+
+    cfg = validate_run_config(raw)
+    registry = get_registry()
+    names = registry.resolve_skills(cfg.skills)
+    registry.create_skills(names, cfg.skill_params)  # validate once, before any episode
+    make_vlm = vlm_factory(registry, cfg)
+    source = world_source(registry, cfg)
+
+    def agent_factory() -> Agent:
+        return Agent(make_vlm(), registry.create_skills(names, cfg.skill_params), cfg.agent)
+
+    outputs = run_evaluation(
+        cfg, out_dir, registry, source, agent_factory, provenance(registry, raw)
+    )
+    print_summary(outputs.summary, out_dir)
+    return outputs.summary
+
+
+def run_hydra(args: Sequence[str]) -> int:
+    """Run the Hydra app with ``args`` as its command line."""
+    import hydra
+    from hydra.core.hydra_config import HydraConfig
+    from omegaconf import DictConfig, OmegaConf
+
+    @hydra.main(version_base=None, config_path=str(config_dir()), config_name="eval")
+    def app(cfg: DictConfig) -> None:
+        raw = OmegaConf.to_container(cfg, resolve=True)
+        assert isinstance(raw, dict)
+        out_dir = Path(HydraConfig.get().runtime.output_dir)
+        try:
+            run_task({str(k): v for k, v in raw.items()}, out_dir)
+        except SkillNavError as exc:
+            print(f"skillnav eval: error: {exc}", file=sys.stderr)
+            sys.exit(2)
+
+    saved = sys.argv
+    sys.argv = ["skillnav eval", *args]
+    try:
+        app()
+    except SystemExit as exc:
+        return int(exc.code or 0) if not isinstance(exc.code, str) else 2
+    finally:
+        sys.argv = saved
+    return 0
