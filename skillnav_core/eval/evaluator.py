@@ -23,6 +23,7 @@ whether or not any skill runs:
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -50,7 +51,7 @@ def _dist(a: Point, b: Point) -> float:
 
 def path_length(points: Sequence[Point]) -> float:
     """Length of a polyline in metres."""
-    return sum(_dist(a, b) for a, b in zip(points, points[1:]))
+    return sum(_dist(a, b) for a, b in itertools.pairwise(points))
 
 
 def _runs(flags: Sequence[bool]) -> int:

@@ -198,7 +198,7 @@ def run_evaluation(
                             env, episode, step_logs=cfg.eval.step_logs
                         )
                         line = _episode_line(episode, log, ground_truth, skills)
-                    except Exception as exc:  # noqa: BLE001 - record, never lose the run
+                    except Exception as exc:
                         line = _error_line(episode, exc)
                     line["timing"] = {
                         "wall_s": round(time.perf_counter() - started, 3),

@@ -36,7 +36,7 @@ def test_writing_a_skill_example_passes_the_conformance_kit() -> None:
 
     blocks = _python_blocks(ROOT / "docs" / "writing-a-skill.md")
     namespace: dict = {}
-    exec(compile(blocks[0], "writing-a-skill.md", "exec"), namespace)  # noqa: S102
+    exec(compile(blocks[0], "writing-a-skill.md", "exec"), namespace)
     cls = namespace["PreferOpenSpace"]
 
     class Plugin:
@@ -59,7 +59,7 @@ def test_readme_skill_example_passes_the_conformance_kit() -> None:
     from skillnav_core.testing import SkillConformance
 
     namespace: dict = {}
-    exec(compile(_python_blocks(ROOT / "README.md")[0], "README.md", "exec"), namespace)  # noqa: S102
+    exec(compile(_python_blocks(ROOT / "README.md")[0], "README.md", "exec"), namespace)
 
     class Kit(SkillConformance):
         skill_class = namespace["AvoidCollisions"]
