@@ -6,7 +6,8 @@ one vocabulary without importing each other.
 
 Conventions (used everywhere in the project):
 
-* World frame: ``x`` and ``y`` span the floor, ``z`` points up, metres.
+* World frame: ``x`` and ``y`` span the floor, ``z`` points up, metres. The
+  floor is the plane ``z = 0``.
 * A *bearing* or *yaw* is measured counter-clockwise from ``+x``, in radians.
 * Direction ``k`` of a panorama with ``K`` views always looks along the fixed
   world bearing ``2*pi*k/K``. Indices therefore keep their meaning across
@@ -346,7 +347,6 @@ class Surroundings:
     visited: NDArray[np.float64]
     coverage: float
     mean_curiosity: float
-    ray_length: float = 3.0
 
     def __post_init__(self) -> None:
         k = self.free_distance.shape
@@ -362,11 +362,13 @@ class Surroundings:
         return int(self.free_distance.shape[0])
 
     def reaches(self, pose: Pose, center_xy: Iterable[float], radius: float) -> NDArray[np.bool_]:
-        """Which headings' rays (from ``pose``, up to their free distance) touch a disk.
+        """Which headings' rays (from ``pose``) touch a disk before hitting an obstacle.
 
         A heading's rays fan over ``+-pi/K`` around its bearing; a disk is
         reached when some ray of the fan passes within ``radius`` of its
-        centre before the ray's free distance (or ``ray_length``) runs out.
+        centre no farther than the heading's free distance. So a disk behind
+        a wall is not reached, and a target standing inside its own disk
+        (which stops the free distance) is.
         """
         cx, cy = (float(c) for c in center_xy)
         dx, dy = cx - pose.x, cy - pose.y
@@ -381,8 +383,7 @@ class Surroundings:
             gap = abs(wrap_angle(to_center - float(bearing)))
             if gap > math.pi / self.k + half_width:
                 continue
-            reach = max(float(self.free_distance[k]), self.ray_length)
-            out[k] = dist - radius <= reach
+            out[k] = dist - radius <= float(self.free_distance[k])
         return out
 
 
