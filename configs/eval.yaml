@@ -3,6 +3,7 @@
 defaults:
   - _self_
   - benchmark: default
+  - world: default
   - vlm: sim
   - agent: default
   - eval: default
@@ -15,8 +16,6 @@ skills: all
 # Per-skill parameters, validated by each skill's Params model:
 # `skill_params.anti_stuck.tau_move=0.05`.
 skill_params: {}
-# Seed of the run; mixed into every random draw (episodes, simulated VLM).
-seed: 0
 
 hydra:
   run:

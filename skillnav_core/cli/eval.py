@@ -68,18 +68,8 @@ def print_summary(summary: dict[str, Any], out_dir: Path) -> None:
     from rich.table import Table
 
     console = Console()
-    table = Table(title=f"SkillNav evaluation: {summary['episodes']} episodes")
-    for col in (
-        "SR %",
-        "SPL %",
-        "FP %",
-        "MS %",
-        "errors",
-        "stuck/ep",
-        "loops/ep",
-        "calls/ep",
-        "tokens/ep",
-    ):
+    table = Table(title=f"SkillNav evaluation: {summary['episodes']} episodes (per-episode means)")
+    for col in ("SR %", "SPL %", "FP %", "MS %", "errors", "stuck", "loops", "VLM calls", "tokens"):
         table.add_column(col, justify="right")
     table.add_row(
         f"{summary['sr']:.1f}",

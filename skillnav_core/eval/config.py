@@ -49,11 +49,11 @@ class RunConfig(pydantic.BaseModel):
 
     benchmark: dict[str, Any]
     vlm: dict[str, Any]
+    world: dict[str, Any] = {}
     agent: AgentConfig = AgentConfig()
     eval: EvalConfig = EvalConfig()
     skills: str | list[str] = "all"
     skill_params: dict[str, dict[str, Any]] = {}
-    seed: int = 0
     experiment: Any = None
 
     @pydantic.field_validator("skills")
