@@ -21,6 +21,8 @@ from skillnav_core.resources import config_dir
 
 __all__ = ["print_summary", "provenance", "run_hydra", "run_task"]
 
+USER_ERROR = 2
+
 PACKAGES = (
     "skillnav",
     "numpy",
@@ -122,14 +124,23 @@ def run_task(raw: dict[str, Any], out_dir: Path) -> dict[str, Any]:
     return outputs.summary
 
 
+def _hydra_args(args: Sequence[str]) -> list[str]:
+    """Let ``skill_params.NAME.KEY=V`` add keys: skills are plugins our YAML cannot list."""
+    return [f"++{a}" if a.startswith("skill_params.") else a for a in args]
+
+
 def run_hydra(args: Sequence[str]) -> int:
-    """Run the Hydra app with ``args`` as its command line."""
+    """Run the Hydra app with ``args`` as its command line; user errors exit with 2."""
     import hydra
     from hydra.core.hydra_config import HydraConfig
     from omegaconf import DictConfig, OmegaConf
 
+    started = False
+
     @hydra.main(version_base=None, config_path=str(config_dir()), config_name="eval")
     def app(cfg: DictConfig) -> None:
+        nonlocal started
+        started = True
         raw = OmegaConf.to_container(cfg, resolve=True)
         assert isinstance(raw, dict)
         out_dir = Path(HydraConfig.get().runtime.output_dir)
@@ -140,11 +151,14 @@ def run_hydra(args: Sequence[str]) -> int:
             sys.exit(2)
 
     saved = sys.argv
-    sys.argv = ["skillnav eval", *args]
+    sys.argv = ["skillnav eval", *_hydra_args(args)]
     try:
         app()
     except SystemExit as exc:
-        return int(exc.code or 0) if not isinstance(exc.code, str) else 2
+        code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 2)
+        # Hydra exits with 1 when the command line or the config cannot be composed:
+        # that is a user error, reported by Hydra's own one-line message.
+        return USER_ERROR if code == 1 and not started else code
     finally:
         sys.argv = saved
     return 0
