@@ -40,6 +40,7 @@ from skillnav_core.state import (
     View,
     anchor_from_confirmations,
     direction_bearings,
+    wrap_angle,
 )
 from skillnav_core.tiers import (
     ALPHA_MAX,
@@ -102,4 +103,5 @@ __all__ = [
     "get_registry",
     "hookimpl",
     "load_registry",
+    "wrap_angle",
 ]

@@ -32,7 +32,6 @@ import numpy as np
 import pydantic
 
 from skillnav_core.mapping import Mapper
-from skillnav_core.mapping import value_map as _value_map
 from skillnav_core.refinement import RefinementLayer
 from skillnav_core.skill import Skill, StepContext
 from skillnav_core.state import (
@@ -181,7 +180,7 @@ class Agent:
 
         predicted = self.vlm.predict(obs.panorama, target)
         log.count(predicted.usage)
-        map_disks = [_value_map.Disk((d.center[0], d.center[1]), d.radius, d.value) for d in disks]
+        map_disks = [(d.center, d.radius, d.value) for d in disks]
         mapped = mapper.step(pose, obs.panorama, predicted.scores, disks=map_disks)
         context = StepContext(
             t,

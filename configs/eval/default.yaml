@@ -1,6 +1,6 @@
 # How the evaluation runs (not what it measures).
 resume: false        # skip episodes already in episodes.jsonl of the run directory
-executor: serial     # serial (process and ray arrive with the scaling issue)
+executor: serial     # serial | process (eval.workers processes)
 workers: 1           # processes; ignored by the serial executor
 concurrency: 1       # episodes in flight per worker
 shard: 0             # run the slice episodes[shard::num_shards]

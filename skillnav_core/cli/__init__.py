@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Callable, Sequence
+from typing import Any
 
 from skillnav_core.errors import SkillNavError
 
@@ -41,7 +42,7 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _optional_commands() -> list[object]:
+def _optional_commands() -> list[Any]:
     """Sub-command modules that exist in this build (added as the runtime grows)."""
     import importlib
 

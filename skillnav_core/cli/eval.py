@@ -36,7 +36,7 @@ PACKAGES = (
 
 def provenance(registry: Any, run_config: dict[str, Any]) -> dict[str, Any]:
     """The resolved config plus package versions, git commit and loaded plugins."""
-    versions = {}
+    versions: dict[str, str | None] = {}
     for name in PACKAGES:
         try:
             versions[name] = metadata.version(name)
@@ -101,25 +101,17 @@ def print_summary(summary: dict[str, Any], out_dir: Path) -> None:
 
 def run_task(raw: dict[str, Any], out_dir: Path) -> dict[str, Any]:
     """Validate the composed config, run the evaluation, print and return the summary."""
-    from skillnav_core.agent import Agent
     from skillnav_core.eval.config import validate_run_config
+    from skillnav_core.eval.executors import make_executor
     from skillnav_core.eval.runner import run_evaluation
-    from skillnav_core.eval.sources import vlm_factory, world_source
+    from skillnav_core.eval.sources import benchmark_episodes
     from skillnav_core.registry import get_registry
 
     cfg = validate_run_config(raw)
     registry = get_registry()
-    names = registry.resolve_skills(cfg.skills)
-    registry.create_skills(names, cfg.skill_params)  # validate once, before any episode
-    make_vlm = vlm_factory(registry, cfg)
-    source = world_source(registry, cfg)
-
-    def agent_factory() -> Agent:
-        return Agent(make_vlm(), registry.create_skills(names, cfg.skill_params), cfg.agent)
-
-    outputs = run_evaluation(
-        cfg, out_dir, registry, source, agent_factory, provenance(registry, raw)
-    )
+    executor = make_executor(registry, cfg)
+    episodes, digest = benchmark_episodes(registry, cfg)
+    outputs = run_evaluation(cfg, out_dir, episodes, digest, executor, provenance(registry, raw))
     print_summary(outputs.summary, out_dir)
     return outputs.summary
 

@@ -27,7 +27,7 @@ class EvalConfig(pydantic.BaseModel):
     model_config = pydantic.ConfigDict(extra="forbid", frozen=True)
 
     resume: bool = False
-    executor: Literal["serial"] = "serial"
+    executor: Literal["serial", "process"] = "serial"
     workers: int = pydantic.Field(1, ge=1)
     concurrency: int = pydantic.Field(1, ge=1)
     shard: int = pydantic.Field(0, ge=0)

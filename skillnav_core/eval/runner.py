@@ -14,20 +14,28 @@ import json
 import os
 import time
 import traceback
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Generator, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 from skillnav_core.agent import Agent, EpisodeLog
 from skillnav_core.errors import ConfigError
 from skillnav_core.eval.config import RunConfig
 from skillnav_core.eval.evaluator import label_episode
 from skillnav_core.eval.summary import summarize
-from skillnav_core.registry import Registry
 from skillnav_core.state import EpisodeSpec
 
-__all__ = ["EpisodeSource", "RunOutputs", "load_lines", "run_evaluation"]
+__all__ = [
+    "EpisodeResult",
+    "EpisodeSource",
+    "Executor",
+    "RunOutputs",
+    "grouped",
+    "load_lines",
+    "run_evaluation",
+    "run_group",
+]
 
 EPISODES_FILE = "episodes.jsonl"
 SUMMARY_FILE = "summary.json"
@@ -36,18 +44,27 @@ STEPS_DIR = "steps"
 
 @dataclass
 class EpisodeSource:
-    """What the runner needs from a benchmark: its episodes and a world per scene.
+    """What the runner needs from a benchmark and the agent, in one process.
 
-    ``make_world(scene_seed)`` returns ``(env, ground_truth)``; the runner
-    only hands the env to the agent and the ground truth to the evaluator.
-    ``ground_truth`` exposes ``geodesic(xy, category)`` and
-    ``is_success(xy, category)``.
+    ``make_world(episode)`` returns ``(env, ground_truth)`` for the episode's
+    scene; the runner only hands the env to the agent and the ground truth
+    to the evaluator. ``ground_truth`` exposes ``geodesic(xy, category)`` and
+    ``is_success(xy, category)``. ``agent_factory()`` builds a fresh agent
+    (fresh VLM backend and skills) for each episode.
     """
 
-    episodes: list[EpisodeSpec]
     make_world: Callable[[EpisodeSpec], tuple[Any, Any]]
-    episodes_hash: str
+    agent_factory: Callable[[], Agent]
+    skills: list[str]
     close_world: Callable[[Any], None] = lambda env: None
+
+
+@dataclass(frozen=True)
+class EpisodeResult:
+    """One finished episode: its ``episodes.jsonl`` line and its per-step records."""
+
+    line: dict[str, Any]
+    steps: list[dict[str, Any]]
 
 
 @dataclass(frozen=True)
@@ -151,23 +168,58 @@ def _progress(total: int, enabled: bool) -> Any:
     return tqdm(total=total, desc="episodes", unit="ep", disable=not enabled, dynamic_ncols=True)
 
 
-def _grouped(episodes: Sequence[EpisodeSpec]) -> Iterator[list[EpisodeSpec]]:
+def grouped(episodes: Sequence[EpisodeSpec]) -> list[list[EpisodeSpec]]:
     """Episodes of the same scene together, so each house is built once."""
-    by_scene: dict[str, list[EpisodeSpec]] = {}
+    by_scene: dict[tuple[str, int], list[EpisodeSpec]] = {}
     for ep in episodes:
-        by_scene.setdefault(ep.scene, []).append(ep)
-    yield from by_scene.values()
+        by_scene.setdefault((ep.scene, ep.scene_seed), []).append(ep)
+    return list(by_scene.values())
+
+
+def run_group(
+    source: EpisodeSource, group: Sequence[EpisodeSpec], step_logs: bool
+) -> Generator[EpisodeResult, None, None]:
+    """Run the episodes of one scene in one world, yielding each as it finishes.
+
+    A crash inside an episode becomes an ``error`` line; the next episode runs.
+    """
+    env, ground_truth = source.make_world(group[0])
+    try:
+        for episode in group:
+            started = time.perf_counter()
+            log: EpisodeLog | None = None
+            try:
+                log = source.agent_factory().run_episode(env, episode, step_logs=step_logs)
+                line = _episode_line(episode, log, ground_truth, source.skills)
+            except Exception as exc:
+                line = _error_line(episode, exc)
+            line["timing"] = {
+                "wall_s": round(time.perf_counter() - started, 3),
+                "vlm_latency_s": round(log.vlm_latency_s, 3) if log else None,
+                "pid": os.getpid(),
+            }
+            yield EpisodeResult(line, log.step_log if (log is not None and step_logs) else [])
+    finally:
+        source.close_world(env)
+
+
+class Executor(Protocol):
+    """Runs groups of episodes somewhere and yields their results as they finish."""
+
+    def run(self, groups: list[list[EpisodeSpec]]) -> Iterator[EpisodeResult]:
+        """Yield one result per episode of ``groups``, in any order."""
+        ...
 
 
 def run_evaluation(
     cfg: RunConfig,
     out_dir: Path,
-    registry: Registry,
-    source: EpisodeSource,
-    agent_factory: Callable[[], Agent],
+    episodes: Sequence[EpisodeSpec],
+    episodes_hash: str,
+    executor: Executor,
     provenance: dict[str, Any],
 ) -> RunOutputs:
-    """Run the episodes of ``source`` not already in ``out_dir`` and write the summary."""
+    """Run the episodes not already in ``out_dir`` and write the summary."""
     out_dir.mkdir(parents=True, exist_ok=True)
     path = out_dir / EPISODES_FILE
     if path.exists() and not cfg.eval.resume and load_lines(path):
@@ -177,9 +229,8 @@ def run_evaluation(
         )
     _repair_tail(path)
     done = {line["id"] for line in load_lines(path)}
-    wanted = source.episodes[cfg.eval.shard :: cfg.eval.num_shards]
+    wanted = list(episodes)[cfg.eval.shard :: cfg.eval.num_shards]
     todo = [ep for ep in wanted if ep.id not in done]
-    skills = registry.resolve_skills(cfg.skills)
     steps_dir = out_dir / STEPS_DIR
     if cfg.eval.step_logs:
         steps_dir.mkdir(exist_ok=True)
@@ -187,42 +238,23 @@ def run_evaluation(
     bar.update(len(wanted) - len(todo))
     ran = 0
     try:
-        for group in _grouped(todo):
-            env, ground_truth = source.make_world(group[0])
-            try:
-                for episode in group:
-                    started = time.perf_counter()
-                    log: EpisodeLog | None = None
-                    try:
-                        log = agent_factory().run_episode(
-                            env, episode, step_logs=cfg.eval.step_logs
-                        )
-                        line = _episode_line(episode, log, ground_truth, skills)
-                    except Exception as exc:
-                        line = _error_line(episode, exc)
-                    line["timing"] = {
-                        "wall_s": round(time.perf_counter() - started, 3),
-                        "vlm_latency_s": round(log.vlm_latency_s, 3) if log else None,
-                        "pid": os.getpid(),
-                    }
-                    if log is not None and cfg.eval.step_logs:
-                        _write_steps(steps_dir / f"{episode.id}.jsonl", log)
-                    _append(path, line)
-                    ran += 1
-                    bar.update(1)
-                    bar.set_postfix_str(f"{line['id']}: {line['outcome']}")
-            finally:
-                source.close_world(env)
+        for result in executor.run(grouped(todo)):
+            if cfg.eval.step_logs and result.steps:
+                _write_steps(steps_dir / f"{result.line['id']}.jsonl", result.steps)
+            _append(path, result.line)
+            ran += 1
+            bar.update(1)
+            bar.set_postfix_str(f"{result.line['id']}: {result.line['outcome']}")
     finally:
         bar.close()
-    lines = [ln for ln in load_lines(path) if ln["id"] in {e.id for e in wanted}]
-    config = {**provenance, "episodes_hash": source.episodes_hash}
-    summary = summarize(lines, config)
+    wanted_ids = {e.id for e in wanted}
+    lines = [ln for ln in load_lines(path) if ln["id"] in wanted_ids]
+    summary = summarize(lines, {**provenance, "episodes_hash": episodes_hash})
     (out_dir / SUMMARY_FILE).write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
     return RunOutputs(out_dir, summary, ran, len(wanted) - len(todo))
 
 
-def _write_steps(path: Path, log: EpisodeLog) -> None:
+def _write_steps(path: Path, records: Sequence[dict[str, Any]]) -> None:
     with path.open("w", encoding="utf-8") as fh:
-        for record in log.step_log:
+        for record in records:
             fh.write(json.dumps(record, sort_keys=True) + "\n")

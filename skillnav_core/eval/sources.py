@@ -19,7 +19,13 @@ from skillnav_core.registry import Registry
 from skillnav_core.skill import format_validation_error
 from skillnav_core.state import EpisodeSpec
 
-__all__ = ["benchmark_config", "vlm_factory", "world_config", "world_source"]
+__all__ = [
+    "benchmark_config",
+    "benchmark_episodes",
+    "episode_source",
+    "vlm_factory",
+    "world_config",
+]
 
 
 def _validated(model: type[pydantic.BaseModel], data: dict[str, Any], where: str) -> Any:
@@ -43,27 +49,42 @@ def world_config(cfg: RunConfig) -> Any:
     return _validated(WorldConfig, cfg.world, "world")
 
 
-def world_source(registry: Registry, cfg: RunConfig) -> EpisodeSource:
-    """Episodes of the configured benchmark and a factory of (world, ground truth)."""
-    from skillnav_core.sim import GroundTruth, World, episodes_hash, resolve_episodes
+def benchmark_episodes(registry: Registry, cfg: RunConfig) -> tuple[list[EpisodeSpec], str]:
+    """The configured benchmark's episodes and their content hash."""
+    from skillnav_core.sim import episodes_hash, resolve_episodes
 
     bench = benchmark_config(cfg)
-    world_cfg = world_config(cfg)
-    generators = {name: registry.scene(name) for name in registry.names("scene")}
     registry.scene(bench.generator, "benchmark.generator")
+    generators = {name: registry.scene(name) for name in registry.names("scene")}
     try:
         episodes = resolve_episodes(bench, generators)
     except (ValueError, OSError) as exc:
         raise ConfigError(f"benchmark: {exc}") from None
+    return episodes, episodes_hash(episodes)
+
+
+def episode_source(registry: Registry, cfg: RunConfig) -> EpisodeSource:
+    """Worlds (with their ground truth) and agents for this process, validated now."""
+    from skillnav_core.agent import Agent
+    from skillnav_core.sim import GroundTruth, World
+
+    world_cfg = world_config(cfg)
+    generators = {name: registry.scene(name) for name in registry.names("scene")}
+    names = registry.resolve_skills(cfg.skills)
+    registry.create_skills(names, cfg.skill_params)  # validate before any episode
+    make_vlm = vlm_factory(registry, cfg)
 
     def make_world(episode: EpisodeSpec) -> tuple[Any, Any]:
         layout = registry.scene(episode.scene)(episode.scene_seed)
         return World(layout, world_cfg, generators), GroundTruth(layout)
 
+    def agent_factory() -> Agent:
+        return Agent(make_vlm(), registry.create_skills(names, cfg.skill_params), cfg.agent)
+
     return EpisodeSource(
-        episodes=episodes,
         make_world=make_world,
-        episodes_hash=episodes_hash(episodes),
+        agent_factory=agent_factory,
+        skills=names,
         close_world=lambda world: world.close(),
     )
 

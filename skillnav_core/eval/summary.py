@@ -38,9 +38,8 @@ def summarize(lines: Iterable[Mapping[str, Any]], config: Mapping[str, Any]) -> 
         cat["succ"] += int(e["outcome"] == "success")
         cat["spl_total"] += float(e.get("spl") or 0.0)
     for cat in per_category.values():
-        total = cat["total"]
-        cat["sr"] = _pct(cat["succ"], total)
-        cat["spl"] = _pct(cat.pop("spl_total"), total)
+        cat["sr"] = _pct(cat["succ"], cat["total"])
+        cat["spl"] = _pct(cat.pop("spl_total"), cat["total"])
     activations: Counter[str] = Counter()
     for e in episodes:
         activations.update(e.get("skill_activations") or {})

@@ -1,0 +1,172 @@
+"""Executors: where the episodes of a run execute.
+
+* ``serial``: in this process, one scene after another.
+* ``process``: ``eval.workers`` processes of the standard library's
+  ``ProcessPoolExecutor`` (spawned, so no pybullet or thread state is
+  inherited). Each task is one whole scene, so a house is built once per
+  task, and every finished episode travels back through a queue at once, so
+  a worker that dies loses only its in-flight episode. That episode is
+  retried once in a fresh pool, then recorded as an ``error``.
+
+Every worker (and the serial run) keeps to one core: one OpenCV thread and
+one BLAS/OpenMP thread. Results do not depend on the executor: the lines of
+``episodes.jsonl`` are equal once sorted by id with ``timing`` left out.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import queue as queue_mod
+from collections.abc import Iterator
+from concurrent.futures import Future, ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+from typing import Any
+
+from skillnav_core.eval.config import RunConfig
+from skillnav_core.eval.runner import EpisodeResult, EpisodeSource, Executor, run_group
+from skillnav_core.registry import Registry
+from skillnav_core.state import EpisodeSpec
+
+__all__ = ["ProcessExecutor", "SerialExecutor", "make_executor", "single_thread"]
+
+_THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def single_thread() -> None:
+    """Keep this process on one core: OpenCV and (for children) BLAS use one thread."""
+    import cv2
+
+    cv2.setNumThreads(1)
+    for var in _THREAD_VARS:
+        os.environ.setdefault(var, "1")
+
+
+class SerialExecutor:
+    """Runs every group in this process."""
+
+    def __init__(self, source: EpisodeSource, step_logs: bool) -> None:
+        self.source, self.step_logs = source, step_logs
+
+    def run(self, groups: list[list[EpisodeSpec]]) -> Iterator[EpisodeResult]:
+        """Yield results scene by scene."""
+        single_thread()
+        for group in groups:
+            yield from run_group(self.source, group, self.step_logs)
+
+
+# -- process executor -----------------------------------------------------------
+_WORKER: dict[str, Any] = {}
+
+
+def _init_worker(config: dict[str, Any], results: Any, step_logs: bool) -> None:
+    single_thread()
+    from skillnav_core.eval.sources import episode_source
+    from skillnav_core.registry import get_registry
+
+    _WORKER["source"] = episode_source(get_registry(), RunConfig.model_validate(config))
+    _WORKER["results"] = results
+    _WORKER["step_logs"] = step_logs
+
+
+def _run_task(group: list[EpisodeSpec]) -> int:
+    results = _WORKER["results"]
+    episodes = run_group(_WORKER["source"], group, _WORKER["step_logs"])
+    for episode in group:
+        results.put(("start", episode.id, None))
+        results.put(("done", episode.id, next(episodes)))
+    episodes.close()
+    return len(group)
+
+
+def _dead_worker_line(episode: EpisodeSpec) -> dict[str, Any]:
+    return {
+        "id": episode.id,
+        "scene": episode.scene,
+        "scene_seed": episode.scene_seed,
+        "category": episode.target,
+        "outcome": "error",
+        "success": False,
+        "spl": 0.0,
+        "steps": 0,
+        "stopped": False,
+        "error": "the worker process running this episode died twice (e.g. killed or crashed)",
+        "timing": {},
+    }
+
+
+class ProcessExecutor:
+    """Runs groups in ``workers`` spawned processes; see the module docstring."""
+
+    def __init__(self, config: RunConfig, workers: int, step_logs: bool) -> None:
+        self.config, self.workers, self.step_logs = config, workers, step_logs
+
+    def run(self, groups: list[list[EpisodeSpec]]) -> Iterator[EpisodeResult]:
+        """Yield results as workers finish them, retrying a dead worker's episode once."""
+        single_thread()
+        attempts: dict[str, int] = {}
+        pending = [list(g) for g in groups if g]
+        while pending:
+            finished: set[str] = set()
+            started: set[str] = set()
+            yield from self._pool_round(pending, finished, started)
+            remaining = []
+            for group in pending:
+                left = [ep for ep in group if ep.id not in finished]
+                for ep in left:
+                    if ep.id in started:
+                        attempts[ep.id] = attempts.get(ep.id, 0) + 1
+                retry = []
+                for ep in left:
+                    if attempts.get(ep.id, 0) >= 2:
+                        yield EpisodeResult(_dead_worker_line(ep), [])
+                    else:
+                        retry.append(ep)
+                if retry:
+                    remaining.append(retry)
+            pending = remaining
+
+    def _pool_round(
+        self, groups: list[list[EpisodeSpec]], finished: set[str], started: set[str]
+    ) -> Iterator[EpisodeResult]:
+        ctx = multiprocessing.get_context("spawn")
+        manager = ctx.Manager()
+        results = manager.Queue()
+        pool = ProcessPoolExecutor(
+            max_workers=min(self.workers, len(groups)),
+            mp_context=ctx,
+            initializer=_init_worker,
+            initargs=(self.config.model_dump(mode="json"), results, self.step_logs),
+        )
+        try:
+            futures: list[Future[int]] = []
+            for group in groups:
+                futures.append(pool.submit(_run_task, group))
+            while True:
+                try:
+                    kind, episode_id, result = results.get(timeout=0.2)
+                except queue_mod.Empty:
+                    if all(f.done() for f in futures) and results.empty():
+                        break
+                    continue
+                started.add(episode_id)
+                if kind == "done":
+                    finished.add(episode_id)
+                    yield result
+            for f in futures:
+                exc = f.exception()
+                if exc is not None and not isinstance(exc, BrokenProcessPool):
+                    raise exc
+        finally:
+            pool.shutdown(wait=True, cancel_futures=True)
+            manager.shutdown()
+
+
+def make_executor(registry: Registry, cfg: RunConfig) -> Executor:
+    """The executor ``eval.executor`` names, validated before any episode runs."""
+    from skillnav_core.eval.sources import episode_source
+
+    source = episode_source(registry, cfg)  # validates skills, params and the VLM config
+    if cfg.eval.executor == "process":
+        return ProcessExecutor(cfg, cfg.eval.workers, cfg.eval.step_logs)
+    return SerialExecutor(source, cfg.eval.step_logs)
