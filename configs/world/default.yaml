@@ -5,8 +5,8 @@ substep: 0.05            # m, motion is collision-checked in increments of this
 slide: false             # slide along a wall after contact instead of stopping
 renderer: tiny           # tiny (pybullet's CPU TinyRenderer) | egl (when available)
 sensor:
-  width: 320
-  height: 240
+  width: 256
+  height: 192
   hfov_deg: 79.0
   camera_height: 0.88    # m
   pitch: -0.25           # rad, slight downward tilt (WMNav's value)
