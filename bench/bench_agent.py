@@ -22,16 +22,21 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("SKILLNAV_LOAD_PLUGINS", "")
 
-import cv2  # noqa: E402
+import cv2
 
-from skillnav_core import agent as agent_mod  # noqa: E402
-from skillnav_core.agent import Agent, AgentConfig  # noqa: E402
-from skillnav_core.mapping import Mapper  # noqa: E402
-from skillnav_core.refinement import RefinementLayer  # noqa: E402
-from skillnav_core.registry import get_registry  # noqa: E402
-from skillnav_core.sim import BenchmarkConfig, GroundTruth, World, generate_house  # noqa: E402
-from skillnav_core.sim import sample_episodes  # noqa: E402
-from skillnav_core.vlm import SimulatedVLM  # noqa: E402
+from skillnav_core import agent as agent_mod
+from skillnav_core.agent import Agent, AgentConfig
+from skillnav_core.mapping import Mapper
+from skillnav_core.refinement import RefinementLayer
+from skillnav_core.registry import get_registry
+from skillnav_core.sim import (
+    BenchmarkConfig,
+    GroundTruth,
+    World,
+    generate_house,
+    sample_episodes,
+)
+from skillnav_core.vlm import SimulatedVLM
 
 TIMES: dict[str, float] = defaultdict(float)
 
@@ -68,8 +73,9 @@ def main() -> None:
     instrument()
     registry = get_registry()
     names = ["abab", "anti_stuck", "room_exhaustion", "target_anchor"]
-    bench = BenchmarkConfig(scene_seeds=[args.scene], episodes_per_scene=args.episodes,
-                            max_steps=40)
+    bench = BenchmarkConfig(
+        scene_seeds=[args.scene], episodes_per_scene=args.episodes, max_steps=40
+    )
     episodes = sample_episodes(bench)
     layout = generate_house(args.scene)
     world = World(layout)
@@ -85,16 +91,20 @@ def main() -> None:
     total = sum(walls)
     per_step = 1000 * total / steps
     print(f"episodes: {len(walls)}, steps: {steps}, one core")
-    print(f"episode wall time: median {statistics.median(walls):.2f} s "
-          f"(max steps {episodes[0].max_steps}; episodes that STOP early are shorter)")
+    print(
+        f"episode wall time: median {statistics.median(walls):.2f} s "
+        f"(max steps {episodes[0].max_steps}; episodes that STOP early are shorter)"
+    )
     print(f"step wall time: {per_step:.1f} ms")
     print(f"{'stage':34s} {'ms/step':>8s} {'share of step':>14s}")
     for name, seconds in sorted(TIMES.items(), key=lambda kv: -kv[1]):
         ms = 1000 * seconds / steps
         print(f"{name:34s} {ms:8.2f} {100 * seconds / total:13.2f}%")
     accounted = sum(TIMES.values())
-    print(f"{'other (agent bookkeeping, reset)':34s} {1000 * (total - accounted) / steps:8.2f} "
-          f"{100 * (total - accounted) / total:13.2f}%")
+    print(
+        f"{'other (agent bookkeeping, reset)':34s} {1000 * (total - accounted) / steps:8.2f} "
+        f"{100 * (total - accounted) / total:13.2f}%"
+    )
 
 
 if __name__ == "__main__":
