@@ -10,14 +10,17 @@ One step (``Agent._step``), following DESIGN.md:
 1. record the pose and feedback in the history ``h_t``;
 2. Predict scores the K views; the scores are fused into the value map and
    read back per direction, with the live anchor disks as a floor layer;
-3. the Refinement Layer runs the skills and picks the heading;
-4. Plan on the chosen view; Goal when Plan detects the target; a confirmed
+3. the Refinement Layer runs the skills and ranks the directions;
+4. the heading is the best-ranked direction whose view offers at least one
+   navigable motion candidate (WMNav checks each direction's navigability the
+   same way); when none does, a short step along the best direction;
+5. Plan on the chosen view; Goal when Plan detects the target; a confirmed
    pixel is back-projected through its own depth and camera pose, and two
    agreeing confirmations on consecutive steps form an anchor ``p*``;
-5. STOP when the anchor is within ``stop_distance``; otherwise the Action VLM
+6. STOP when the anchor is within ``stop_distance``; otherwise the Action VLM
    picks one numbered candidate of the chosen view (with an anchor, the
    candidate that gets closest to it, as WMNav's goal-reaching mode does);
-6. the world executes the action.
+7. the world executes the action.
 """
 
 from __future__ import annotations
@@ -195,7 +198,14 @@ class Agent:
         refinement = self.layer.refine(mapped.values, context)
         for name in refinement.fired:
             log.skill_activations[name] = log.skill_activations.get(name, 0) + 1
-        heading = refinement.heading
+        # Like WMNav's per-direction navigability check: take the best-ranked
+        # direction whose view offers a navigable motion candidate.
+        heading, candidates = refinement.heading, []
+        for k in refinement.ranking:
+            candidates = candidates_from_view(obs.panorama[k])
+            if candidates:
+                heading = k
+                break
         view = obs.panorama[heading]
 
         plan = self.vlm.plan(view, target, subgoal)
@@ -225,7 +235,6 @@ class Agent:
         ):
             action = STOP
         else:
-            candidates = candidates_from_view(view)
             if not candidates:
                 action, choice = MoveAction(FALLBACK_DISTANCE, view.bearing), "fallback"
             elif current is not None:
@@ -252,6 +261,7 @@ class Agent:
             "read": _r(refinement.scores_in),
             "refined": _r(refinement.scores),
             "heading": heading,
+            "best": refinement.heading,
             "trace": [tr.as_dict() for tr in refinement.trace if tr.fired],
             "subgoal": plan.subgoal,
             "detected": plan.detected,

@@ -11,7 +11,9 @@ One call of :meth:`RefinementLayer.refine`:
 5. the heading is the argmax of the refined scores. Ties go to the direction
    set by the higher tier (override membership counts even if the value did
    not change; a boost counts when its floor was at or above the score before
-   it; soft counts when its gamma is not 1), then to the lower index.
+   it; soft counts when its gamma is not 1), then to the lower index. The
+   full ``ranking`` is kept too, so the agent can skip a direction that
+   offers no navigable motion (as WMNav checks navigability per direction).
 
 The result carries a trace: per skill, its tier, whether it fired, which
 directions it touched and the values before, proposed and after its tier.
@@ -53,7 +55,14 @@ from skillnav_core.tiers import (
     as_vector,
 )
 
-__all__ = ["Refinement", "RefinementLayer", "SkillFailure", "SkillTrace", "choose_heading"]
+__all__ = [
+    "Refinement",
+    "RefinementLayer",
+    "SkillFailure",
+    "SkillTrace",
+    "choose_heading",
+    "rank_headings",
+]
 
 OnSkillError = Literal["raise", "disable"]
 
@@ -105,6 +114,7 @@ class Refinement:
     scores: NDArray[np.float64]
     heading: int
     trace: tuple[SkillTrace, ...]
+    ranking: tuple[int, ...] = ()
     disks: tuple[Disk, ...] = ()
     failures: tuple[SkillFailure, ...] = ()
 
@@ -114,15 +124,16 @@ class Refinement:
         return tuple(t.skill for t in self.trace if t.fired)
 
 
-def choose_heading(scores: ArrayLike, authority: ArrayLike) -> int:
-    """Argmax of ``scores``; ties by higher ``authority``, then lower index."""
+def rank_headings(scores: ArrayLike, authority: ArrayLike) -> tuple[int, ...]:
+    """All directions, best first: by score, then higher ``authority``, then lower index."""
     s = np.asarray(scores, dtype=np.float64)
     a = np.asarray(authority, dtype=np.int64)
-    best = 0
-    for k in range(1, s.shape[0]):
-        if s[k] > s[best] or (s[k] == s[best] and a[k] > a[best]):
-            best = k
-    return best
+    return tuple(sorted(range(s.shape[0]), key=lambda k: (-s[k], -a[k], k)))
+
+
+def choose_heading(scores: ArrayLike, authority: ArrayLike) -> int:
+    """Argmax of ``scores``; ties by higher ``authority``, then lower index."""
+    return rank_headings(scores, authority)[0]
 
 
 @dataclass
@@ -299,10 +310,12 @@ class RefinementLayer:
             for d in p.intervention.disks
         )
         o_out.setflags(write=False)
+        ranking = rank_headings(o_out, authority)
         return Refinement(
             scores_in=alpha,
             scores=o_out,
-            heading=choose_heading(o_out, authority),
+            heading=ranking[0],
+            ranking=ranking,
             trace=tuple(traces),
             disks=disks,
             failures=failures,

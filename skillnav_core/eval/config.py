@@ -29,7 +29,6 @@ class EvalConfig(pydantic.BaseModel):
     resume: bool = False
     executor: Literal["serial", "process"] = "serial"
     workers: int = pydantic.Field(1, ge=1)
-    concurrency: int = pydantic.Field(1, ge=1)
     shard: int = pydantic.Field(0, ge=0)
     num_shards: int = pydantic.Field(1, ge=1)
     progress: bool = True

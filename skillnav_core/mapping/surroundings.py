@@ -27,9 +27,10 @@ How each field is computed (``R`` = ``radius``, 3 m by default):
     True when the heading's ray mask, grown by two cells, touches a frontier
     cluster (see :mod:`skillnav_core.mapping.frontiers`) within ``R``.
 ``coverage``
-    Explored fraction of the disk of radius ``R`` around the agent, counting
-    only cells that are not known obstacles, after this step's integration.
-    Space behind walls stays unknown, so a room's coverage saturates below 1.
+    Explored fraction, after this step's integration, of the cells within
+    ``R`` that the agent could reach without crossing a known obstacle (the
+    4-connected free-or-unknown region around it). Space behind a seen wall
+    is left out, so a fully seen small room reaches a coverage near 1.
 ``mean_curiosity``
     Mean of ``value_scores`` over directions with ``free_distance`` above
     ``free_threshold`` (0.3 m); 0 when no direction has free space.
@@ -43,6 +44,7 @@ import cv2
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from skillnav_core.mapping.grid import Window
 from skillnav_core.mapping.occupancy import BODY_RADIUS, OccupancyMap
 from skillnav_core.mapping.rays import heading_masks
 from skillnav_core.mapping.scan import PanoramaScan, as_scan
@@ -66,6 +68,25 @@ def free_distances(scan: PanoramaScan, body_radius: float = BODY_RADIUS) -> NDAr
     in_corridor = (along > 0) & (across <= body_radius)
     nearest = np.where(in_corridor, along, np.inf).min(axis=0)
     return np.minimum(out, nearest)
+
+
+def _coverage(pose: Pose, window: Window, occupancy: OccupancyMap, radius: float) -> float:
+    """Explored share of the part of the disk the agent could reach without crossing obstacles.
+
+    Cells behind a seen wall can never be observed from this room; counting
+    them would keep a small, fully searched room far below any coverage
+    threshold. So the denominator is the connected region of not-obstacle
+    cells (free or unknown) around the agent, inside the disk.
+    """
+    not_obstacle = window.disk(pose.xy, radius) & ~occupancy.obstacle(window)
+    col, row = (int(np.rint(v)) for v in window.pixels(pose.xy))
+    if not (0 <= row < window.rows and 0 <= col < window.cols) or not not_obstacle[row, col]:
+        region = not_obstacle
+    else:
+        _, labels = cv2.connectedComponents(not_obstacle.astype(np.uint8), connectivity=4)
+        region = labels == labels[row, col]
+    total = int(region.sum())
+    return float((occupancy.explored(window) & region).sum() / total) if total else 0.0
 
 
 def surroundings(
@@ -120,10 +141,7 @@ def surroundings(
             grown = cv2.dilate(rays[k].astype(np.uint8), _GROW).astype(bool)
             frontier[k] = bool((grown & fmask).any())
 
-    disk = window.disk(pose.xy, radius)
-    not_obstacle = disk & ~occupancy.obstacle(window)
-    total = int(not_obstacle.sum())
-    coverage = float((occupancy.explored(window) & not_obstacle).sum() / total) if total else 0.0
+    coverage = _coverage(pose, window, occupancy, radius)
 
     open_dirs = free > free_threshold
     mean_curiosity = float(scores[open_dirs].mean()) if open_dirs.any() else 0.0
