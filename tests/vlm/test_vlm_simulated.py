@@ -360,7 +360,7 @@ def test_plugin_registers_the_sim_factory() -> None:
     pm.check_pending()
     found: dict[str, Callable[..., Any]] = {}
     pm.hook.skillnav_register_vlm_backends(register=found.__setitem__)
-    assert set(found) == {"sim"}
+    assert set(found) == {"sim", "openai", "pixel"}
     backend = found["sim"](**yaml.safe_load(CONFIG_FILE.read_text()))
     assert isinstance(backend, SimulatedVLM) and isinstance(backend, VLMBackend)
     with pytest.raises(ValidationError):
