@@ -11,16 +11,19 @@ One step (``Agent._step``), following DESIGN.md:
 2. Predict scores the K views; the scores are fused into the value map and
    read back per direction, with the live anchor disks as a floor layer;
 3. the Refinement Layer runs the skills and ranks the directions;
-4. the heading is the best-ranked direction whose view offers at least one
-   navigable motion candidate (WMNav checks each direction's navigability the
-   same way); when none does, a short step along the best direction;
-5. Plan on the chosen view; Goal when Plan detects the target; a confirmed
-   pixel is back-projected through its own depth and camera pose, and two
-   agreeing confirmations on consecutive steps form an anchor ``p*``;
-6. STOP when the anchor is within ``stop_distance``; otherwise the Action VLM
-   picks one numbered candidate of the chosen view (with an anchor, the
-   candidate that gets closest to it, as WMNav's goal-reaching mode does);
-7. the world executes the action.
+4. Plan on the heading's view (the argmax); Goal when Plan detects the
+   target; a confirmed pixel is back-projected through its own depth and
+   camera pose, and two agreeing confirmations on consecutive steps form an
+   anchor ``p*``;
+5. STOP when the anchor is within ``stop_distance``; otherwise the agent
+   moves along the best-ranked direction whose view offers at least one
+   navigable candidate (WMNav checks each direction's navigability the same
+   way; usually this is the heading itself, but a target right in front of
+   the agent blocks its own view), and the Action VLM picks one numbered
+   candidate of that view (with an anchor, the candidate that gets closest to
+   it, as WMNav's goal-reaching mode does); with no candidate anywhere, a
+   short step along the heading;
+6. the world executes the action.
 """
 
 from __future__ import annotations
@@ -47,6 +50,7 @@ from skillnav_core.state import (
     MoveAction,
     Observation,
     Pose,
+    View,
     anchor_from_confirmations,
 )
 from skillnav_core.tiers import Disk
@@ -70,7 +74,13 @@ class AgentConfig(pydantic.BaseModel):
     memory: Literal["hints", "none"] = "hints"
     l_max: int = pydantic.Field(3, ge=0, le=20)
     stop_distance: float = pydantic.Field(0.8, gt=0, le=3.0)
-    anchor_max_separation: float = pydantic.Field(0.5, gt=0)
+    blocked_stop_distance: float = pydantic.Field(
+        1.5,
+        ge=0,
+        le=3.0,
+        description="also STOP when the anchor is this close and no candidate gets closer",
+    )
+    anchor_max_separation: float = pydantic.Field(1.0, gt=0)
     on_skill_error: Literal["raise", "disable"] = "raise"
 
     @pydantic.model_validator(mode="after")
@@ -165,6 +175,26 @@ class Agent:
         log.skill_failures = [vars(f) for f in self.layer.failures]
         return log
 
+    def _should_stop(self, pose: Pose, anchor: np.ndarray, views: Sequence[View]) -> bool:
+        """STOP at the believed target: close to the anchor, or as close as the scene allows.
+
+        An anchor lies on the object's visible surface, often well inside a
+        bed or a sofa, so the body may never come within ``stop_distance``
+        of it. Within ``blocked_stop_distance``, when no candidate motion of
+        any view would bring the agent closer by a quarter metre, the agent
+        has arrived as far as it can and stops.
+        """
+        cfg = self.config
+        gap = math.hypot(anchor[0] - pose.x, anchor[1] - pose.y)
+        if gap <= cfg.stop_distance:
+            return True
+        if gap > cfg.blocked_stop_distance:
+            return False
+        candidates = [c for view in views for c in candidates_from_view(view)]
+        if not candidates:
+            return True
+        return _gap_after(_closest_to(candidates, pose, anchor), pose, anchor) > gap - 0.25
+
     # ------------------------------------------------------------------
     def _step(
         self,
@@ -198,14 +228,7 @@ class Agent:
         refinement = self.layer.refine(mapped.values, context)
         for name in refinement.fired:
             log.skill_activations[name] = log.skill_activations.get(name, 0) + 1
-        # Like WMNav's per-direction navigability check: take the best-ranked
-        # direction whose view offers a navigable motion candidate.
-        heading, candidates = refinement.heading, []
-        for k in refinement.ranking:
-            candidates = candidates_from_view(obs.panorama[k])
-            if candidates:
-                heading = k
-                break
+        heading = refinement.heading
         view = obs.panorama[heading]
 
         plan = self.vlm.plan(view, target, subgoal)
@@ -229,12 +252,13 @@ class Agent:
 
         action: Action
         choice: int | str | None = None
+        motion = heading
         current = history.anchor
-        if current is not None and math.hypot(current.xy[0] - pose.x, current.xy[1] - pose.y) <= (
-            cfg.stop_distance
-        ):
+        motion, candidates = _first_navigable(obs.panorama.views, refinement.ranking)
+        if current is not None and self._should_stop(pose, current.xy, obs.panorama.views):
             action = STOP
         else:
+            view = obs.panorama[motion]
             if not candidates:
                 action, choice = MoveAction(FALLBACK_DISTANCE, view.bearing), "fallback"
             elif current is not None:
@@ -250,7 +274,7 @@ class Agent:
                 else:
                     choice = picked.index
                 action = MoveAction(picked.distance, picked.bearing)
-        history.headings.append(heading)
+        history.headings.append(motion)
         history.actions.append(action)
         history.detections.append(plan.detected)
 
@@ -261,7 +285,7 @@ class Agent:
             "read": _r(refinement.scores_in),
             "refined": _r(refinement.scores),
             "heading": heading,
-            "best": refinement.heading,
+            "motion": motion,
             "trace": [tr.as_dict() for tr in refinement.trace if tr.fired],
             "subgoal": plan.subgoal,
             "detected": plan.detected,
@@ -276,12 +300,22 @@ class Agent:
         return action, plan.subgoal, refinement.disks, record
 
 
+def _first_navigable(views: Sequence[View], ranking: Sequence[int]) -> tuple[int, list[Candidate]]:
+    """The best-ranked direction whose view offers a motion candidate, and its candidates."""
+    for k in ranking:
+        candidates = candidates_from_view(views[k])
+        if candidates:
+            return k, candidates
+    return ranking[0], []
+
+
+def _gap_after(candidate: Candidate, pose: Pose, goal: np.ndarray) -> float:
+    """Distance from ``candidate``'s end point to ``goal``."""
+    x = pose.x + candidate.distance * math.cos(candidate.bearing)
+    y = pose.y + candidate.distance * math.sin(candidate.bearing)
+    return math.hypot(x - goal[0], y - goal[1])
+
+
 def _closest_to(candidates: Sequence[Candidate], pose: Pose, goal: np.ndarray) -> Candidate:
     """The candidate whose end point lands nearest to ``goal``."""
-
-    def gap(c: Candidate) -> float:
-        x = pose.x + c.distance * math.cos(c.bearing)
-        y = pose.y + c.distance * math.sin(c.bearing)
-        return math.hypot(x - goal[0], y - goal[1])
-
-    return min(candidates, key=gap)
+    return min(candidates, key=lambda c: _gap_after(c, pose, goal))
