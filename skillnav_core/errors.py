@@ -10,6 +10,7 @@ from __future__ import annotations
 __all__ = [
     "ConfigError",
     "DuplicateNameError",
+    "FatalRunError",
     "PluginError",
     "SkillError",
     "SkillNavError",
@@ -20,6 +21,14 @@ __all__ = [
 
 class SkillNavError(Exception):
     """Base class of the errors that the command line reports without a traceback."""
+
+
+class FatalRunError(SkillNavError):
+    """Stops the whole run, not just one episode (bad API key, budget used up).
+
+    The runner lets it through instead of recording a crashed episode;
+    episodes finished before it are kept, and ``eval.resume=true`` continues.
+    """
 
 
 class ConfigError(SkillNavError, ValueError):

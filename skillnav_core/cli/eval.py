@@ -10,6 +10,7 @@ status 2 instead of a traceback.
 from __future__ import annotations
 
 import importlib.metadata as metadata
+import logging
 import subprocess
 import sys
 from collections.abc import Sequence
@@ -104,13 +105,15 @@ def run_task(raw: dict[str, Any], out_dir: Path) -> dict[str, Any]:
     from skillnav_core.eval.config import validate_run_config
     from skillnav_core.eval.executors import make_executor
     from skillnav_core.eval.runner import run_evaluation
-    from skillnav_core.eval.sources import benchmark_episodes
+    from skillnav_core.eval.sources import benchmark_episodes, preflight
     from skillnav_core.registry import get_registry
 
     cfg = validate_run_config(raw)
     registry = get_registry()
     executor = make_executor(registry, cfg)
     episodes, digest = benchmark_episodes(registry, cfg)
+    for line in preflight(registry, cfg, len(episodes[cfg.eval.shard :: cfg.eval.num_shards])):
+        print(line, flush=True)
     outputs = run_evaluation(cfg, out_dir, episodes, digest, executor, provenance(registry, raw))
     print_summary(outputs.summary, out_dir)
     return outputs.summary
@@ -133,6 +136,9 @@ def run_hydra(args: Sequence[str]) -> int:
     def app(cfg: DictConfig) -> None:
         nonlocal started
         started = True
+        # Hydra logs at INFO; the HTTP clients would log every VLM request.
+        for name in ("httpx", "httpx2", "httpcore", "httpcore2", "openai"):
+            logging.getLogger(name).setLevel(logging.WARNING)
         raw = OmegaConf.to_container(cfg, resolve=True)
         assert isinstance(raw, dict)
         out_dir = Path(HydraConfig.get().runtime.output_dir)

@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from skillnav_core.agent import Agent, EpisodeLog
-from skillnav_core.errors import ConfigError
+from skillnav_core.errors import ConfigError, FatalRunError
 from skillnav_core.eval.config import RunConfig
 from skillnav_core.eval.evaluator import label_episode
 from skillnav_core.eval.summary import summarize
@@ -191,6 +191,8 @@ def run_group(
             try:
                 log = source.agent_factory().run_episode(env, episode, step_logs=step_logs)
                 line = _episode_line(episode, log, ground_truth, source.skills)
+            except FatalRunError:
+                raise  # the whole run stops; finished episodes are already on disk
             except Exception as exc:
                 line = _error_line(episode, exc)
             line["timing"] = {

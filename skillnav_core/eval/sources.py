@@ -7,6 +7,7 @@ drives and the :class:`~skillnav_core.sim.GroundTruth` only the evaluator reads.
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Callable
 from typing import Any
 
@@ -23,6 +24,7 @@ __all__ = [
     "benchmark_config",
     "benchmark_episodes",
     "episode_source",
+    "preflight",
     "vlm_factory",
     "world_config",
 ]
@@ -72,7 +74,9 @@ def episode_source(registry: Registry, cfg: RunConfig) -> EpisodeSource:
     generators = {name: registry.scene(name) for name in registry.names("scene")}
     names = registry.resolve_skills(cfg.skills)
     registry.create_skills(names, cfg.skill_params)  # validate before any episode
-    make_vlm = vlm_factory(registry, cfg)
+    make_vlm = vlm_factory(
+        registry, cfg, share=cfg.eval.workers if cfg.eval.executor == "process" else 1
+    )
 
     def make_world(episode: EpisodeSpec) -> tuple[Any, Any]:
         layout = registry.scene(episode.scene)(episode.scene_seed)
@@ -89,15 +93,64 @@ def episode_source(registry: Registry, cfg: RunConfig) -> EpisodeSource:
     )
 
 
-def vlm_factory(registry: Registry, cfg: RunConfig) -> Callable[[], Any]:
-    """A zero-argument factory of fresh backends, validated once now."""
+def _budget(section: dict[str, Any], factory: Callable[..., Any], share: int) -> Any:
+    """A process-wide spend budget for backends that take one (``openai``), else ``None``."""
+    if "budget" not in inspect.signature(factory).parameters:
+        return None
+    from skillnav_core.vlm.openai_backend import Budget, OpenAIVLMConfig
+
+    cfg = OpenAIVLMConfig(**section)
+    # Each process enforces its share, so the run as a whole stays within the limits.
+    usd = None if cfg.max_usd is None else cfg.max_usd / share
+    tokens = None if cfg.max_tokens_total is None else cfg.max_tokens_total // share
+    return Budget(cfg.prices, usd, tokens)
+
+
+def vlm_factory(registry: Registry, cfg: RunConfig, *, share: int = 1) -> Callable[[], Any]:
+    """A zero-argument factory of fresh backends, validated once now.
+
+    Backends that bill (``openai``) share one :class:`Budget` in this process;
+    ``share`` is the number of processes the run's limits are split over.
+    """
     section = dict(cfg.vlm)
     name = str(section.get("backend", "sim"))
     factory = registry.vlm_backend(name)
     try:
-        factory(**section)
+        budget = _budget(section, factory, share)
+        extra = {} if budget is None else {"budget": budget}
+        factory(**section, **extra)
     except pydantic.ValidationError as exc:
         raise ConfigError(format_validation_error(exc, "vlm")) from None
     except (TypeError, ValueError) as exc:
         raise ConfigError(f"vlm: {exc}") from None
-    return lambda: factory(**section)
+    return lambda: factory(**section, **extra)
+
+
+def preflight(registry: Registry, cfg: RunConfig, episodes: int) -> list[str]:
+    """Before any episode: the cost estimate, and one cheap request to a real backend.
+
+    Returns lines to print. Raises a ``FatalRunError`` (bad key, unknown model,
+    unreachable server, estimate over the budget) so no episode is wasted.
+    """
+    section = dict(cfg.vlm)
+    factory = registry.vlm_backend(str(section.get("backend", "sim")))
+    budget = _budget(section, factory, 1)
+    if budget is None:
+        return []
+    steps = int(cfg.benchmark.get("max_steps", 40))
+    estimate = budget.check_estimate(episodes, steps, k=cfg.agent.k)
+    lines = [
+        f"VLM cost estimate (upper bound, every role at every step): {estimate.calls} calls, "
+        f"{estimate.total_tokens} tokens, ${estimate.usd:.2f} for {episodes} episodes x {steps} "
+        f"steps; limits max_usd={section.get('max_usd')}, "
+        f"max_tokens_total={section.get('max_tokens_total')}"
+    ]
+    backend = factory(**section, budget=budget)
+    try:
+        backend.check()
+    finally:
+        close = getattr(backend, "close", None)
+        if callable(close):
+            close()
+    lines.append(f"VLM check passed: {section.get('model')} at {section.get('base_url')}")
+    return lines

@@ -49,7 +49,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, TypeVar
 
-from skillnav_core.errors import ConfigError, SkillNavError
+from skillnav_core.errors import ConfigError, FatalRunError
 from skillnav_core.state import EpisodeSpec, Panorama, View
 from skillnav_core.vlm.candidates import draw_candidates
 from skillnav_core.vlm.hints import format_hints
@@ -99,7 +99,7 @@ UNIFORM_SCORE = 5.0
 Message = dict[str, Any]
 
 
-class VLMConfigError(ConfigError):
+class VLMConfigError(ConfigError, FatalRunError):
     """The VLM service refused the configuration (key, permission, model); fix it and rerun.
 
     Raised by ``check()`` before a run and by any call that gets HTTP 401, 403
@@ -107,7 +107,7 @@ class VLMConfigError(ConfigError):
     """
 
 
-class BudgetExceededError(SkillNavError, RuntimeError):
+class BudgetExceededError(FatalRunError, RuntimeError):
     """The run's VLM spend reached ``max_usd`` or ``max_tokens_total``."""
 
 

@@ -11,11 +11,14 @@ from skillnav_core.vlm.simulated import make_simulated_vlm
 __all__ = ["make_openai_vlm", "make_pixel_vlm", "skillnav_register_vlm_backends"]
 
 
-def make_openai_vlm(**config: Any) -> Any:
-    """``openai``: imported lazily, so the ``openai`` package loads only when it is used."""
+def make_openai_vlm(*, budget: Any = None, **config: Any) -> Any:
+    """``openai``: imported lazily, so the ``openai`` package loads only when it is used.
+
+    :param budget: a run-wide ``Budget`` that every backend of the process charges.
+    """
     from skillnav_core.vlm.openai_backend import make_openai_vlm as factory
 
-    return factory(**config)
+    return factory(budget=budget, **config)
 
 
 def make_pixel_vlm(**config: Any) -> Any:
