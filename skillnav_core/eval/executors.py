@@ -24,7 +24,13 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 from skillnav_core.eval.config import RunConfig
-from skillnav_core.eval.runner import EpisodeResult, EpisodeSource, Executor, run_group
+from skillnav_core.eval.runner import (
+    EpisodeResult,
+    EpisodeSource,
+    Executor,
+    error_line,
+    run_group,
+)
 from skillnav_core.registry import Registry
 from skillnav_core.state import EpisodeSpec
 
@@ -57,6 +63,7 @@ class SerialExecutor:
 
 # -- process executor -----------------------------------------------------------
 _WORKER: dict[str, Any] = {}
+_DIED = "the worker process running this episode died twice (e.g. killed or crashed)"
 
 
 def _init_worker(config: dict[str, Any], results: Any, step_logs: bool) -> None:
@@ -77,22 +84,6 @@ def _run_task(group: list[EpisodeSpec]) -> int:
         results.put(("done", episode.id, next(episodes)))
     episodes.close()
     return len(group)
-
-
-def _dead_worker_line(episode: EpisodeSpec) -> dict[str, Any]:
-    return {
-        "id": episode.id,
-        "scene": episode.scene,
-        "scene_seed": episode.scene_seed,
-        "category": episode.target,
-        "outcome": "error",
-        "success": False,
-        "spl": 0.0,
-        "steps": 0,
-        "stopped": False,
-        "error": "the worker process running this episode died twice (e.g. killed or crashed)",
-        "timing": {},
-    }
 
 
 class ProcessExecutor:
@@ -119,7 +110,7 @@ class ProcessExecutor:
                 retry = []
                 for ep in left:
                     if attempts.get(ep.id, 0) >= 2:
-                        yield EpisodeResult(_dead_worker_line(ep), [])
+                        yield EpisodeResult({**error_line(ep, _DIED), "timing": {}}, [])
                     else:
                         retry.append(ep)
                 if retry:

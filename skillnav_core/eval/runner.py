@@ -31,6 +31,7 @@ __all__ = [
     "EpisodeSource",
     "Executor",
     "RunOutputs",
+    "error_line",
     "grouped",
     "load_lines",
     "run_evaluation",
@@ -146,7 +147,8 @@ def _episode_line(
     }
 
 
-def _error_line(episode: EpisodeSpec, exc: BaseException) -> dict[str, Any]:
+def error_line(episode: EpisodeSpec, message: str, trace: str | None = None) -> dict[str, Any]:
+    """The ``episodes.jsonl`` line of an episode that crashed (outcome ``error``)."""
     return {
         "id": episode.id,
         "scene": episode.scene,
@@ -157,8 +159,8 @@ def _error_line(episode: EpisodeSpec, exc: BaseException) -> dict[str, Any]:
         "spl": 0.0,
         "steps": 0,
         "stopped": False,
-        "error": f"{type(exc).__name__}: {exc}",
-        "traceback": traceback.format_exc(limit=8),
+        "error": message,
+        "traceback": trace,
     }
 
 
@@ -194,7 +196,9 @@ def run_group(
             except FatalRunError:
                 raise  # the whole run stops; finished episodes are already on disk
             except Exception as exc:
-                line = _error_line(episode, exc)
+                line = error_line(
+                    episode, f"{type(exc).__name__}: {exc}", traceback.format_exc(limit=8)
+                )
             line["timing"] = {
                 "wall_s": round(time.perf_counter() - started, 3),
                 "vlm_latency_s": round(log.vlm_latency_s, 3) if log else None,
