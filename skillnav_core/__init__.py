@@ -11,6 +11,7 @@ from skillnav_core.composer import CANONICAL_ORDER, compose
 from skillnav_core.errors import (
     ConfigError,
     DuplicateNameError,
+    FatalRunError,
     PluginError,
     SkillError,
     SkillNavError,
@@ -69,6 +70,7 @@ __all__ = [
     "DuplicateNameError",
     "Env",
     "EpisodeSpec",
+    "FatalRunError",
     "HardOverride",
     "History",
     "Intervention",
