@@ -5,8 +5,9 @@
   ``ProcessPoolExecutor`` (spawned, so no pybullet or thread state is
   inherited). Each task is one whole scene, so a house is built once per
   task, and every finished episode travels back through a queue at once, so
-  a worker that dies loses only its in-flight episode. That episode is
-  retried once in a fresh pool, then recorded as an ``error``.
+  a worker that dies loses only the episodes in flight. Each of those is
+  retried once, alone in a fresh pool; one that dies again is recorded as an
+  ``error``.
 
 Every worker (and the serial run) keeps to one core: one OpenCV thread and
 one BLAS/OpenMP thread. Results do not depend on the executor: the lines of
@@ -93,38 +94,47 @@ class ProcessExecutor:
         self.config, self.workers, self.step_logs = config, workers, step_logs
 
     def run(self, groups: list[list[EpisodeSpec]]) -> Iterator[EpisodeResult]:
-        """Yield results as workers finish them, retrying a dead worker's episode once."""
+        """Yield results as workers finish them, retrying a dead worker's episode once.
+
+        When a worker dies, the pool breaks and takes every in-flight episode
+        with it, so the culprit is not known. Each episode that was in flight
+        is therefore retried alone, in a pool of its own: an innocent one
+        finishes there, and one that kills its worker a second time is
+        recorded as an ``error``. Episodes that had not started go back to the
+        shared pool with their scene.
+        """
         single_thread()
-        attempts: dict[str, int] = {}
         pending = [list(g) for g in groups if g]
         while pending:
             finished: set[str] = set()
             started: set[str] = set()
-            yield from self._pool_round(pending, finished, started)
-            remaining = []
+            yield from self._pool_round(pending, self.workers, finished, started)
+            suspects, remaining = [], []
             for group in pending:
                 left = [ep for ep in group if ep.id not in finished]
-                for ep in left:
-                    if ep.id in started:
-                        attempts[ep.id] = attempts.get(ep.id, 0) + 1
-                retry = []
-                for ep in left:
-                    if attempts.get(ep.id, 0) >= 2:
-                        yield EpisodeResult({**error_line(ep, _DIED), "timing": {}}, [])
-                    else:
-                        retry.append(ep)
-                if retry:
-                    remaining.append(retry)
+                suspects += [ep for ep in left if ep.id in started]
+                rest = [ep for ep in left if ep.id not in started]
+                if rest:
+                    remaining.append(rest)
+            for episode in suspects:
+                done: set[str] = set()
+                yield from self._pool_round([[episode]], 1, done, set())
+                if episode.id not in done:
+                    yield EpisodeResult({**error_line(episode, _DIED), "timing": {}}, [])
             pending = remaining
 
     def _pool_round(
-        self, groups: list[list[EpisodeSpec]], finished: set[str], started: set[str]
+        self,
+        groups: list[list[EpisodeSpec]],
+        workers: int,
+        finished: set[str],
+        started: set[str],
     ) -> Iterator[EpisodeResult]:
         ctx = multiprocessing.get_context("spawn")
         manager = ctx.Manager()
         results = manager.Queue()
         pool = ProcessPoolExecutor(
-            max_workers=min(self.workers, len(groups)),
+            max_workers=min(workers, len(groups)),
             mp_context=ctx,
             initializer=_init_worker,
             initargs=(self.config.model_dump(mode="json"), results, self.step_logs),
