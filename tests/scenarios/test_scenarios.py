@@ -160,7 +160,8 @@ def test_abab_breaks_an_oscillation() -> None:
 
 
 # -- target_anchor ----------------------------------------------------------
-BED_XY = (6.3, 2.0)
+# Far enough that the anchor forms more than blocked_stop_distance from the agent.
+BED_XY = (8.3, 2.0)
 
 
 class DistractedVLM(ScriptedVLM):
@@ -210,7 +211,7 @@ class DistractedVLM(ScriptedVLM):
 
 def _anchor_runs() -> tuple[Run, Run, GroundTruth]:
     layout = build_layout(
-        [Room(0, "bedroom", 0.0, 0.0, 7.0, 4.0, BEDROOM)],
+        [Room(0, "bedroom", 0.0, 0.0, 9.0, 4.0, BEDROOM)],
         furniture=[Furniture("bed", 0, *BED_XY, math.pi)],
     )
     runs = [
