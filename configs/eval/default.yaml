@@ -1,7 +1,8 @@
 # How the evaluation runs (not what it measures).
 resume: false        # skip episodes already in episodes.jsonl of the run directory
-executor: serial     # serial | process (eval.workers processes)
-workers: 1           # processes; ignored by the serial executor
+executor: serial     # serial | process | ray
+workers: 1           # processes (or Ray CPUs); ignored by the serial executor
+ray_address: null    # ray: `auto` joins a running cluster; null starts a local one
 shard: 0             # run the slice episodes[shard::num_shards]
 num_shards: 1
 progress: true       # show a progress bar

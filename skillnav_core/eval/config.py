@@ -27,8 +27,9 @@ class EvalConfig(pydantic.BaseModel):
     model_config = pydantic.ConfigDict(extra="forbid", frozen=True)
 
     resume: bool = False
-    executor: Literal["serial", "process"] = "serial"
+    executor: Literal["serial", "process", "ray"] = "serial"
     workers: int = pydantic.Field(1, ge=1)
+    ray_address: str | None = None
     shard: int = pydantic.Field(0, ge=0)
     num_shards: int = pydantic.Field(1, ge=1)
     progress: bool = True

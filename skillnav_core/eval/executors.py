@@ -1,6 +1,9 @@
 """Executors: where the episodes of a run execute.
 
 * ``serial``: in this process, one scene after another.
+* ``ray``: Ray actors (``eval.ray_address=auto`` joins a running cluster;
+  unset starts a local one with ``eval.workers`` CPUs), one whole scene per
+  actor and one episode per call.
 * ``process``: ``eval.workers`` processes of the standard library's
   ``ProcessPoolExecutor`` (spawned, so no pybullet or thread state is
   inherited). Each task is one whole scene, so a house is built once per
@@ -24,6 +27,7 @@ from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
+from skillnav_core.errors import ConfigError
 from skillnav_core.eval.config import RunConfig
 from skillnav_core.eval.runner import (
     EpisodeResult,
@@ -35,7 +39,13 @@ from skillnav_core.eval.runner import (
 from skillnav_core.registry import Registry
 from skillnav_core.state import EpisodeSpec
 
-__all__ = ["ProcessExecutor", "SerialExecutor", "make_executor", "single_thread"]
+__all__ = [
+    "ProcessExecutor",
+    "RayExecutor",
+    "SerialExecutor",
+    "make_executor",
+    "single_thread",
+]
 
 _THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 
@@ -163,6 +173,103 @@ class ProcessExecutor:
             manager.shutdown()
 
 
+# -- ray executor -------------------------------------------------------------------
+class _RayWorker:
+    """A Ray actor holding one process's worlds and agents (see ``RayExecutor``)."""
+
+    def __init__(self, config: dict[str, Any], step_logs: bool) -> None:
+        single_thread()
+        from skillnav_core.eval.sources import episode_source
+        from skillnav_core.registry import get_registry
+
+        self.source = episode_source(get_registry(), RunConfig.model_validate(config))
+        self.step_logs = step_logs
+        self.episodes: Iterator[EpisodeResult] | None = None
+
+    def start(self, group: list[EpisodeSpec]) -> int:
+        """Begin a scene: the world is built once, on the first ``next_result``."""
+        self.episodes = run_group(self.source, group, self.step_logs)
+        return len(group)
+
+    def next_result(self) -> EpisodeResult:
+        """Run the scene's next episode."""
+        assert self.episodes is not None
+        return next(self.episodes)
+
+
+class RayExecutor:
+    """Runs scenes on Ray actors, one episode per call, so a dead actor loses one episode.
+
+    ``address`` joins an existing cluster (``auto``); ``None`` starts a local
+    one with ``workers`` CPUs. Each actor takes whole scenes. When an actor
+    dies, its in-flight episode is retried once on a fresh actor and then
+    recorded as an ``error``; the scene's remaining episodes continue there.
+    """
+
+    def __init__(
+        self, config: RunConfig, workers: int, step_logs: bool, address: str | None
+    ) -> None:
+        self.config, self.workers, self.step_logs, self.address = (
+            config,
+            workers,
+            step_logs,
+            address,
+        )
+
+    def run(self, groups: list[list[EpisodeSpec]]) -> Iterator[EpisodeResult]:
+        """Yield results as actors finish them."""
+        import ray
+
+        started_here = not ray.is_initialized()
+        if started_here:
+            ray.init(
+                address=self.address,
+                num_cpus=None if self.address else self.workers,
+                include_dashboard=False,
+                log_to_driver=False,
+                configure_logging=False,
+            )
+        try:
+            yield from self._schedule(ray, [list(g) for g in groups if g])
+        finally:
+            if started_here:
+                ray.shutdown()
+
+    def _schedule(self, ray: Any, queue: list[list[EpisodeSpec]]) -> Iterator[EpisodeResult]:
+        actor_cls: Any = ray.remote(num_cpus=1, max_restarts=0)(_RayWorker)
+        config = self.config.model_dump(mode="json")
+        attempts: dict[str, int] = {}
+        busy: dict[Any, tuple[Any, list[EpisodeSpec]]] = {}  # ref -> (actor, rest of its scene)
+
+        def launch(group: list[EpisodeSpec]) -> None:
+            actor: Any = actor_cls.remote(config, self.step_logs)
+            actor.start.remote(group)
+            busy[actor.next_result.remote()] = (actor, group)
+
+        while queue or busy:
+            while queue and len(busy) < self.workers:
+                launch(queue.pop(0))
+            (ref,), _ = ray.wait(list(busy), num_returns=1)
+            worker, group = busy.pop(ref)
+            episode, rest = group[0], group[1:]
+            try:
+                result = ray.get(ref)
+            except ray.exceptions.RayActorError:
+                attempts[episode.id] = attempts.get(episode.id, 0) + 1
+                if attempts[episode.id] < 2:
+                    queue.insert(0, group)  # retry the scene from this episode on a new actor
+                else:
+                    yield EpisodeResult({**error_line(episode, _DIED), "timing": {}}, [])
+                    if rest:
+                        queue.insert(0, rest)
+                continue
+            yield result
+            if rest:
+                busy[worker.next_result.remote()] = (worker, rest)
+            else:
+                ray.kill(worker)
+
+
 def make_executor(registry: Registry, cfg: RunConfig) -> Executor:
     """The executor ``eval.executor`` names, validated before any episode runs."""
     from skillnav_core.eval.sources import episode_source
@@ -170,4 +277,12 @@ def make_executor(registry: Registry, cfg: RunConfig) -> Executor:
     source = episode_source(registry, cfg)  # validates skills, params and the VLM config
     if cfg.eval.executor == "process":
         return ProcessExecutor(cfg, cfg.eval.workers, cfg.eval.step_logs)
+    if cfg.eval.executor == "ray":
+        try:
+            import ray  # noqa: F401
+        except ModuleNotFoundError:
+            raise ConfigError(
+                "eval.executor=ray needs Ray: pip install 'skillnav[ray]' (or pip install ray)"
+            ) from None
+        return RayExecutor(cfg, cfg.eval.workers, cfg.eval.step_logs, cfg.eval.ray_address)
     return SerialExecutor(source, cfg.eval.step_logs)

@@ -40,16 +40,17 @@ def lines(out: Path) -> list[dict]:
     )
 
 
-def test_process_executor_equals_serial(tmp_path: Path) -> None:
+@pytest.mark.parametrize("executor", ["process", "ray"])
+def test_parallel_executors_equal_serial(tmp_path: Path, executor: str) -> None:
     serial = run(tmp_path / "serial", "eval.executor=serial")
-    process = run(tmp_path / "process", "eval.executor=process")
+    parallel = run(tmp_path / executor, f"eval.executor={executor}")
     assert serial.returncode == 0, serial.stderr
-    assert process.returncode == 0, process.stderr
-    assert lines(tmp_path / "serial") == lines(tmp_path / "process")
+    assert parallel.returncode == 0, parallel.stderr
+    assert lines(tmp_path / "serial") == lines(tmp_path / executor)
     assert len(lines(tmp_path / "serial")) == 4
     pids = {
         json.loads(x)["timing"]["pid"]
-        for x in (tmp_path / "process" / "episodes.jsonl").read_text().splitlines()
+        for x in (tmp_path / executor / "episodes.jsonl").read_text().splitlines()
     }
     assert len(pids) == 2, "two scenes should run in two worker processes"
 
@@ -101,8 +102,11 @@ def _crasher_site(root: Path) -> Path:
     return site
 
 
+@pytest.mark.parametrize("executor", ["process", "ray"])
 @pytest.mark.parametrize("always", [False, True])
-def test_dead_worker_is_retried_once_then_recorded(tmp_path: Path, always: bool) -> None:
+def test_dead_worker_is_retried_once_then_recorded(
+    tmp_path: Path, always: bool, executor: str
+) -> None:
     site = _crasher_site(tmp_path)
     marker = tmp_path / "marker"
     env = {
@@ -112,7 +116,7 @@ def test_dead_worker_is_retried_once_then_recorded(tmp_path: Path, always: bool)
     out = tmp_path / "run"
     done = run(
         out,
-        "eval.executor=process",
+        f"eval.executor={executor}",
         "skills=[crasher]",
         f"skill_params.crasher.marker={marker}",
         f"skill_params.crasher.always={always}",
