@@ -193,10 +193,12 @@ def skill_layers(draw: st.DrawFn) -> list:
     return skills
 
 
+_ORIGIN = Pose(0.0, 0.0)
+_OBSERVATION = Observation(synthetic_panorama(_ORIGIN), _ORIGIN, 0)  # read-only, shared
+
+
 def _context(scores: list[float]) -> StepContext:
-    pose = Pose(0.0, 0.0)
-    arr = np.array(scores)
-    return StepContext(0, arr, Observation(synthetic_panorama(pose), pose, 0), History())
+    return StepContext(0, np.array(scores), _OBSERVATION, History())
 
 
 @given(
