@@ -7,3 +7,4 @@ shard: 0             # run the slice episodes[shard::num_shards]
 num_shards: 1
 progress: true       # show a progress bar
 step_logs: true      # write steps/<episode id>.jsonl per episode
+viz: failures        # none | failures | all: top-down pictures in episodes/ (needs step_logs)

@@ -115,8 +115,34 @@ def run_task(raw: dict[str, Any], out_dir: Path) -> dict[str, Any]:
     for line in preflight(registry, cfg, len(episodes[cfg.eval.shard :: cfg.eval.num_shards])):
         print(line, flush=True)
     outputs = run_evaluation(cfg, out_dir, episodes, digest, executor, provenance(registry, raw))
+    if cfg.eval.viz != "none" and cfg.eval.step_logs:
+        _pictures(registry, out_dir, cfg.eval.viz)
     print_summary(outputs.summary, out_dir)
     return outputs.summary
+
+
+def _pictures(registry: Any, out_dir: Path, which: str) -> None:
+    """Top-down pictures of the run's episodes (``eval.viz``) in ``out_dir/episodes``."""
+    from skillnav_core.eval.runner import load_lines
+    from skillnav_core.report.episode_viz import render_episode
+    from skillnav_core.sim import GroundTruth
+
+    lines = load_lines(out_dir / "episodes.jsonl")
+    chosen = [ln for ln in lines if which == "all" or ln["outcome"] != "success"]
+    chosen = [ln for ln in chosen if (out_dir / "steps" / f"{ln['id']}.jsonl").exists()]
+    truths: dict[tuple[str, int], Any] = {}
+    for line in chosen:
+        key = (line["scene"], int(line["scene_seed"]))
+        if key not in truths:
+            truths[key] = GroundTruth(registry.scene(key[0])(key[1]))
+        render_episode(
+            out_dir,
+            line["id"],
+            out_dir / "episodes" / f"{line['id']}.png",
+            ground_truth=truths[key],
+        )
+    if chosen:
+        print(f"{len(chosen)} episode pictures in {out_dir / 'episodes'}")
 
 
 def _hydra_args(args: Sequence[str]) -> list[str]:

@@ -33,6 +33,7 @@ class EvalConfig(pydantic.BaseModel):
     shard: int = pydantic.Field(0, ge=0)
     num_shards: int = pydantic.Field(1, ge=1)
     progress: bool = True
+    viz: Literal["none", "failures", "all"] = "failures"
     step_logs: bool = True
 
     @pydantic.model_validator(mode="after")

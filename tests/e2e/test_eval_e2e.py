@@ -102,6 +102,12 @@ def test_eval_writes_files_and_resume_matches_an_uninterrupted_run(tmp_path: Pat
         first = json.loads(steps[0])
         assert {"pose", "predict", "read", "refined", "heading", "trace", "action"} <= set(first)
 
+    for e in episodes:  # eval.viz=failures (the default) draws every episode that failed
+        picture = full / "episodes" / f"{e['id']}.png"
+        assert picture.exists() == (e["outcome"] != "success")
+        if picture.exists():
+            assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
     # kill a second run after its first episode lands, then resume it
     killed = tmp_path / "killed"
     env = {**os.environ, "SKILLNAV_LOAD_PLUGINS": ""}
