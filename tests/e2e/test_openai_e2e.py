@@ -65,8 +65,8 @@ def test_eval_through_the_openai_client(tmp_path: Path) -> None:
         rerun = json.loads((tmp_path / "rerun" / "summary.json").read_text())
         assert rerun["cache_hits"] > 0
         assert server.stats["requests"] - first_requests <= 1  # only the pre-flight check
-    written = [p.read_text() for p in tmp_path.rglob("*") if p.is_file()]
-    assert not any(SECRET in text for text in written), "the API key leaked into a file"
+    written = [p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()]
+    assert not any(SECRET.encode() in data for data in written), "the API key leaked into a file"
     assert SECRET not in done.stdout + done.stderr
 
 
