@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -195,8 +195,10 @@ def _union(intervals: list[tuple[float, float]]) -> list[tuple[float, float]]:
     return out
 
 
-def _walls(rooms: list[Room], doors: list[Door], color: tuple[float, float, float]) -> list[Part]:
-    """Wall boxes along every room edge, with the doorways cut out."""
+def wall_parts(
+    rooms: Sequence[Room], doors: Sequence[Door], color: tuple[float, float, float]
+) -> list[Part]:
+    """Wall boxes along every room edge of axis-aligned rooms, with the doorways cut out."""
     lines: dict[tuple[str, float], list[tuple[float, float]]] = {}
     for r in rooms:
         lines.setdefault(("x", r.y0), []).append((r.x0, r.x1))
@@ -614,7 +616,9 @@ def _assemble(
 ) -> Layout:
     tint = rng.uniform(-0.03, 0.03)
     wall_color = (0.9 + tint, 0.88 + tint, 0.84 + tint)
-    objs: list[SceneObject] = [SceneObject(0, "wall", -1, tuple(_walls(rooms, doors, wall_color)))]
+    objs: list[SceneObject] = [
+        SceneObject(0, "wall", -1, tuple(wall_parts(rooms, doors, wall_color)))
+    ]
     floor = tuple(
         Part.make("box", (*r.center, -0.01), (r.x1 - r.x0, r.y1 - r.y0, 0.02), r.floor_color)
         for r in rooms

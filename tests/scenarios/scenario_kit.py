@@ -40,6 +40,7 @@ from skillnav_core.sim import (
     World,
     WorldConfig,
 )
+from skillnav_core.sim.houses import wall_parts
 from skillnav_core.sim.objects import build
 from skillnav_core.sim.rng import Rng
 from skillnav_core.state import EpisodeSpec, Panorama, Pose, View
@@ -50,8 +51,6 @@ Point = tuple[float, float]
 #: A Predict script: (panorama, step) -> K scores in [0, 10].
 Scorer = Callable[[Panorama, int], Sequence[float]]
 
-WALL_T = 0.1
-WALL_H = 2.5
 WALL_COLOR = (0.9, 0.88, 0.84)
 #: Lower resolution than the 256x192 default keeps each scenario around a second;
 #: the candidates and the mapper's free distances still work at this size.
@@ -60,36 +59,6 @@ REGISTRY = load_registry(env={"SKILLNAV_LOAD_PLUGINS": ""})
 
 
 # -- scenes -----------------------------------------------------------------
-def _walls(rooms: Sequence[Room], doors: Sequence[Door]) -> list[Part]:
-    """Wall boxes on every room edge with the door gaps cut out (axis-aligned rooms)."""
-    lines: dict[tuple[str, float], list[tuple[float, float]]] = {}
-    for r in rooms:
-        lines.setdefault(("x", r.y0), []).append((r.x0, r.x1))
-        lines.setdefault(("x", r.y1), []).append((r.x0, r.x1))
-        lines.setdefault(("y", r.x0), []).append((r.y0, r.y1))
-        lines.setdefault(("y", r.x1), []).append((r.y0, r.y1))
-    parts = []
-    for (axis, line), spans in sorted(lines.items()):
-        lo, hi = min(a for a, _ in spans), max(b for _, b in spans)
-        cuts = sorted(
-            (d.x if axis == "x" else d.y, d.width)
-            for d in doors
-            if d.axis == axis and abs((d.y if axis == "x" else d.x) - line) < 1e-6
-        )
-        # Ends reach half a thickness past the corners so that the walls close.
-        start, pieces = lo - WALL_T / 2, []
-        for c, w in cuts:
-            pieces.append((start, c - w / 2))
-            start = c + w / 2
-        pieces.append((start, hi + WALL_T / 2))
-        for a, b in pieces:
-            mid = (a + b) / 2
-            center = (mid, line, WALL_H / 2) if axis == "x" else (line, mid, WALL_H / 2)
-            size = (b - a, WALL_T, WALL_H) if axis == "x" else (WALL_T, b - a, WALL_H)
-            parts.append(Part.make("box", center, size, WALL_COLOR))
-    return parts
-
-
 @dataclass(frozen=True)
 class Furniture:
     """One furniture model to place: category, room index, centre and yaw."""
@@ -120,7 +89,7 @@ def build_layout(
 ) -> Layout:
     """A hand-built scene: walls, floors, furniture (models seeded by name) and low boxes."""
     objects = [
-        SceneObject(0, "wall", -1, tuple(_walls(rooms, doors))),
+        SceneObject(0, "wall", -1, tuple(wall_parts(rooms, doors, WALL_COLOR))),
         SceneObject(
             1,
             "floor",

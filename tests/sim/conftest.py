@@ -7,7 +7,7 @@ from collections.abc import Iterator
 import pytest
 
 from skillnav_core.sim import GroundTruth, Layout, World, generate_house
-from skillnav_core.sim.houses import _walls
+from skillnav_core.sim.houses import wall_parts
 from skillnav_core.sim.layout import Door, Part, Room, SceneObject
 from skillnav_core.sim.objects import build
 from skillnav_core.sim.rng import Rng
@@ -20,7 +20,7 @@ def box_room() -> Layout:
     clutter. The chair stands at (1.0, 3.0).
     """
     room = Room(0, "living_room", 0.0, 0.0, 4.0, 4.0, (0.6, 0.45, 0.3))
-    walls = SceneObject(0, "wall", -1, tuple(_walls([room], [], (0.9, 0.9, 0.85))))
+    walls = SceneObject(0, "wall", -1, tuple(wall_parts([room], [], (0.9, 0.9, 0.85))))
     floor = SceneObject(
         1, "floor", -1, (Part.make("box", (2.0, 2.0, -0.01), (4.0, 4.0, 0.02), room.floor_color),)
     )
