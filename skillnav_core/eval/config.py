@@ -30,6 +30,7 @@ class EvalConfig(pydantic.BaseModel):
     executor: Literal["serial", "process", "ray"] = "serial"
     workers: int = pydantic.Field(1, ge=1)
     ray_address: str | None = None
+    concurrency: int = pydantic.Field(1, ge=1, le=64)
     shard: int = pydantic.Field(0, ge=0)
     num_shards: int = pydantic.Field(1, ge=1)
     progress: bool = True

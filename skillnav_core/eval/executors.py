@@ -62,14 +62,14 @@ def single_thread() -> None:
 class SerialExecutor:
     """Runs every group in this process."""
 
-    def __init__(self, source: EpisodeSource, step_logs: bool) -> None:
-        self.source, self.step_logs = source, step_logs
+    def __init__(self, source: EpisodeSource, step_logs: bool, concurrency: int = 1) -> None:
+        self.source, self.step_logs, self.concurrency = source, step_logs, concurrency
 
     def run(self, groups: list[list[EpisodeSpec]]) -> Iterator[EpisodeResult]:
-        """Yield results scene by scene."""
+        """Yield results scene by scene (``concurrency`` episodes of a scene in flight)."""
         single_thread()
         for group in groups:
-            yield from run_group(self.source, group, self.step_logs)
+            yield from run_group(self.source, group, self.step_logs, self.concurrency)
 
 
 # -- process executor -----------------------------------------------------------
@@ -78,6 +78,8 @@ _DIED = "the worker process running this episode died twice (e.g. killed or cras
 
 
 def _init_worker(config: dict[str, Any], results: Any, step_logs: bool) -> None:
+    # Processes run their scene's episodes one at a time, so that a dying worker
+    # loses one episode; eval.concurrency applies to the serial executor.
     single_thread()
     from skillnav_core.eval.sources import episode_source
     from skillnav_core.registry import get_registry
@@ -285,4 +287,4 @@ def make_executor(registry: Registry, cfg: RunConfig) -> Executor:
                 "eval.executor=ray needs Ray: pip install 'skillnav[ray]' (or pip install ray)"
             ) from None
         return RayExecutor(cfg, cfg.eval.workers, cfg.eval.step_logs, cfg.eval.ray_address)
-    return SerialExecutor(source, cfg.eval.step_logs)
+    return SerialExecutor(source, cfg.eval.step_logs, cfg.eval.concurrency)

@@ -12,9 +12,11 @@ from __future__ import annotations
 
 import json
 import os
+import queue
 import time
 import traceback
 from collections.abc import Callable, Generator, Iterator, Sequence
+from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Protocol
@@ -178,35 +180,66 @@ def grouped(episodes: Sequence[EpisodeSpec]) -> list[list[EpisodeSpec]]:
     return list(by_scene.values())
 
 
-def run_group(
-    source: EpisodeSource, group: Sequence[EpisodeSpec], step_logs: bool
-) -> Generator[EpisodeResult, None, None]:
-    """Run the episodes of one scene in one world, yielding each as it finishes.
-
-    A crash inside an episode becomes an ``error`` line; the next episode runs.
-    """
-    env, ground_truth = source.make_world(group[0])
+def _run_one(
+    source: EpisodeSource, env: Any, ground_truth: Any, episode: EpisodeSpec, step_logs: bool
+) -> EpisodeResult:
+    """One episode in ``env``; a crash becomes an ``error`` line, a fatal error propagates."""
+    started = time.perf_counter()
+    log: EpisodeLog | None = None
     try:
-        for episode in group:
-            started = time.perf_counter()
-            log: EpisodeLog | None = None
-            try:
-                log = source.agent_factory().run_episode(env, episode, step_logs=step_logs)
-                line = _episode_line(episode, log, ground_truth, source.skills)
-            except FatalRunError:
-                raise  # the whole run stops; finished episodes are already on disk
-            except Exception as exc:
-                line = error_line(
-                    episode, f"{type(exc).__name__}: {exc}", traceback.format_exc(limit=8)
-                )
-            line["timing"] = {
-                "wall_s": round(time.perf_counter() - started, 3),
-                "vlm_latency_s": round(log.vlm_latency_s, 3) if log else None,
-                "pid": os.getpid(),
-            }
-            yield EpisodeResult(line, log.step_log if (log is not None and step_logs) else [])
+        log = source.agent_factory().run_episode(env, episode, step_logs=step_logs)
+        line = _episode_line(episode, log, ground_truth, source.skills)
+    except FatalRunError:
+        raise  # the whole run stops; finished episodes are already on disk
+    except Exception as exc:
+        line = error_line(episode, f"{type(exc).__name__}: {exc}", traceback.format_exc(limit=8))
+    line["timing"] = {
+        "wall_s": round(time.perf_counter() - started, 3),
+        "vlm_latency_s": round(log.vlm_latency_s, 3) if log else None,
+        "pid": os.getpid(),
+    }
+    return EpisodeResult(line, log.step_log if (log is not None and step_logs) else [])
+
+
+def run_group(
+    source: EpisodeSource, group: Sequence[EpisodeSpec], step_logs: bool, concurrency: int = 1
+) -> Generator[EpisodeResult, None, None]:
+    """Run the episodes of one scene, yielding each as it finishes.
+
+    With ``concurrency`` N > 1, N episodes are in flight at once in threads,
+    each in a world of its own (one pybullet client per world), which pays
+    off against a latency-bound VLM backend: a thread waiting on HTTP lets
+    the others work. Every episode still has its own agent, maps and seeded
+    backend, so the results equal a serial run's.
+    """
+    if concurrency <= 1 or len(group) == 1:
+        env, ground_truth = source.make_world(group[0])
+        try:
+            for episode in group:
+                yield _run_one(source, env, ground_truth, episode, step_logs)
+        finally:
+            source.close_world(env)
+        return
+    worlds: queue.SimpleQueue[tuple[Any, Any]] = queue.SimpleQueue()
+    built = [source.make_world(group[0]) for _ in range(min(concurrency, len(group)))]
+    for world in built:
+        worlds.put(world)
+
+    def task(episode: EpisodeSpec) -> EpisodeResult:
+        env, ground_truth = worlds.get()
+        try:
+            return _run_one(source, env, ground_truth, episode, step_logs)
+        finally:
+            worlds.put((env, ground_truth))
+
+    try:
+        with ThreadPoolExecutor(max_workers=len(built)) as pool:
+            futures = [pool.submit(task, episode) for episode in group]
+            for future in as_completed(futures):
+                yield future.result()
     finally:
-        source.close_world(env)
+        for env, _ in built:
+            source.close_world(env)
 
 
 class Executor(Protocol):

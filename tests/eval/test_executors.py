@@ -132,3 +132,12 @@ def test_dead_worker_is_retried_once_then_recorded(
         assert crashed["outcome"] != "error"
     others = [r for i, r in rows.items() if i != "houses-0001-00"]
     assert all(r["outcome"] != "error" for r in others)
+
+
+def test_concurrent_episodes_equal_one_at_a_time(tmp_path: Path) -> None:
+    """eval.concurrency keeps several episodes of a scene in flight; results do not change."""
+    one = run(tmp_path / "one", "eval.executor=serial", "eval.concurrency=1")
+    many = run(tmp_path / "many", "eval.executor=serial", "eval.concurrency=2")
+    assert one.returncode == 0, one.stderr
+    assert many.returncode == 0, many.stderr
+    assert lines(tmp_path / "one") == lines(tmp_path / "many")
