@@ -40,6 +40,7 @@ from skillnav_core.state import (
     Surroundings,
     View,
     anchor_from_confirmations,
+    camera_pose,
     direction_bearings,
     wrap_angle,
 )
@@ -100,6 +101,7 @@ __all__ = [
     "View",
     "__version__",
     "anchor_from_confirmations",
+    "camera_pose",
     "compose",
     "direction_bearings",
     "get_registry",

@@ -45,6 +45,7 @@ __all__ = [
     "Surroundings",
     "View",
     "anchor_from_confirmations",
+    "camera_pose",
     "direction_bearings",
     "wrap_angle",
 ]
@@ -60,6 +61,23 @@ def direction_bearings(k: int) -> NDArray[np.float64]:
     if k <= 0:
         raise ValueError(f"the number of directions must be positive, got k={k}")
     return np.arange(k, dtype=np.float64) * (2.0 * math.pi / k)
+
+
+def camera_pose(
+    x: float, y: float, z: float, bearing: float, pitch: float = 0.0
+) -> NDArray[np.float64]:
+    """4x4 camera-to-world pose of an OpenCV camera (x right, y down, z forward).
+
+    The camera stands at ``(x, y, z)``, looks along world ``bearing`` and is
+    tilted by ``pitch`` radians (negative looks down); it never rolls.
+    """
+    cp, sp = math.cos(pitch), math.sin(pitch)
+    forward = np.array([math.cos(bearing) * cp, math.sin(bearing) * cp, sp])
+    right = np.array([math.sin(bearing), -math.cos(bearing), 0.0])
+    out = np.eye(4)
+    out[:3, 0], out[:3, 1], out[:3, 2] = right, np.cross(forward, right), forward
+    out[:3, 3] = (x, y, z)
+    return out
 
 
 def _readonly(array: NDArray[np.generic]) -> NDArray[np.generic]:

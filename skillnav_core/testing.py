@@ -43,6 +43,7 @@ from skillnav_core.state import (
     StepFeedback,
     Surroundings,
     View,
+    camera_pose,
     direction_bearings,
 )
 from skillnav_core.tiers import ALPHA_MAX, HardOverride, LowerBoundBoost, SoftScaling
@@ -61,12 +62,7 @@ def synthetic_panorama(pose: Pose, k: int = 6, depth: float = 2.0, size: int = 1
     intr = CameraIntrinsics.from_hfov(size, size * 3 // 4, 79.0)
     views = []
     for bearing in direction_bearings(k):
-        c, s = math.cos(bearing), math.sin(bearing)
-        # camera axes (x right, y down, z forward) expressed in the world frame
-        rot = np.array([[s, 0.0, c], [-c, 0.0, s], [0.0, -1.0, 0.0]])
-        pose_m = np.eye(4)
-        pose_m[:3, :3] = rot
-        pose_m[:3, 3] = (pose.x, pose.y, 0.88)
+        pose_m = camera_pose(pose.x, pose.y, 0.88, float(bearing))
         views.append(
             View(
                 rgb=np.zeros((intr.height, intr.width, 3), np.uint8),

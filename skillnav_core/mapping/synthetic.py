@@ -14,14 +14,20 @@ This module knows nothing about the simulator; it only builds
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
-from skillnav_core.state import CameraIntrinsics, Panorama, Pose, View, direction_bearings
+from skillnav_core.state import (
+    CameraIntrinsics,
+    Panorama,
+    Pose,
+    View,
+    camera_pose,
+    direction_bearings,
+)
 
 __all__ = [
     "Box",
@@ -116,13 +122,7 @@ def box_room(
 
 def camera_to_world(x: float, y: float, z: float, bearing: float) -> NDArray[np.float64]:
     """4x4 pose of a level OpenCV camera at ``(x, y, z)`` looking along world ``bearing``."""
-    c, s = math.cos(bearing), math.sin(bearing)
-    m = np.eye(4)
-    m[:3, 0] = (s, -c, 0.0)  # camera x: right
-    m[:3, 1] = (0.0, 0.0, -1.0)  # camera y: down
-    m[:3, 2] = (c, s, 0.0)  # camera z: forward
-    m[:3, 3] = (x, y, z)
-    return m
+    return camera_pose(x, y, z, bearing)
 
 
 def render_depth(

@@ -39,6 +39,7 @@ from skillnav_core.state import (
     StepFeedback,
     Stop,
     View,
+    camera_pose,
     direction_bearings,
 )
 
@@ -98,15 +99,8 @@ class WorldConfig(BaseModel):
 def camera_to_world(
     x: float, y: float, bearing: float, sensor: SensorConfig
 ) -> NDArray[np.float64]:
-    """4x4 pose of the OpenCV camera (x right, y down, z forward) looking along ``bearing``."""
-    cp, sp = math.cos(sensor.pitch), math.sin(sensor.pitch)
-    forward = np.array([math.cos(bearing) * cp, math.sin(bearing) * cp, sp])
-    right = np.array([math.sin(bearing), -math.cos(bearing), 0.0])
-    down = np.cross(forward, right)
-    out = np.eye(4)
-    out[:3, 0], out[:3, 1], out[:3, 2] = right, down, forward
-    out[:3, 3] = (x, y, sensor.camera_height)
-    return out
+    """4x4 pose of the sensor's OpenCV camera at ``(x, y)`` looking along ``bearing``."""
+    return camera_pose(x, y, sensor.camera_height, bearing, sensor.pitch)
 
 
 class World:

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from skillnav_core.state import CameraIntrinsics, EpisodeSpec, Panorama, Pose, View
+from skillnav_core.state import CameraIntrinsics, EpisodeSpec, Panorama, Pose, View, camera_pose
 
 WIDTH, HEIGHT, HFOV = 160, 120, 79.0
 
@@ -29,12 +29,7 @@ def camera_to_world(
     bearing: float, height: float = 0.88, xy: Sequence[float] = (0.0, 0.0)
 ) -> np.ndarray:
     """A level camera at ``xy`` looking along world ``bearing`` (OpenCV axes)."""
-    t = np.eye(4)
-    t[:3, 0] = [math.sin(bearing), -math.cos(bearing), 0.0]  # image right
-    t[:3, 1] = [0.0, 0.0, -1.0]  # image down
-    t[:3, 2] = [math.cos(bearing), math.sin(bearing), 0.0]  # optical axis
-    t[:3, 3] = [xy[0], xy[1], height]
-    return t
+    return camera_pose(xy[0], xy[1], height, bearing)
 
 
 def floor_depth(k: CameraIntrinsics, eye: float = 0.88) -> np.ndarray:

@@ -8,7 +8,7 @@ from collections.abc import Callable
 import cv2
 import numpy as np
 
-from skillnav_core.state import CameraIntrinsics, EpisodeSpec, Panorama, Pose, View
+from skillnav_core.state import CameraIntrinsics, EpisodeSpec, Panorama, Pose, View, camera_pose
 from skillnav_core.vlm.types import Candidate
 
 WIDTH, HEIGHT = 256, 192
@@ -20,12 +20,7 @@ Painter = Callable[[np.ndarray], None]
 
 def camera_to_world(bearing: float, height: float = 0.88) -> np.ndarray:
     """A level camera at the origin looking along world ``bearing`` (OpenCV axes)."""
-    t = np.eye(4)
-    t[:3, 0] = [math.sin(bearing), -math.cos(bearing), 0.0]
-    t[:3, 1] = [0.0, 0.0, -1.0]
-    t[:3, 2] = [math.cos(bearing), math.sin(bearing), 0.0]
-    t[:3, 3] = [0.0, 0.0, height]
-    return t
+    return camera_pose(0.0, 0.0, height, bearing)
 
 
 def room_image(paint: Painter | None = None) -> np.ndarray:
